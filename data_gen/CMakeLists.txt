@@ -1,0 +1,1 @@
+# Synthetic scenes and rigs: see issue 7.

@@ -1,0 +1,3 @@
+ncsfm_add_library(NAME ncsfm_classify
+  SRCS camera_class.cc
+  PUBLIC_LINK_LIBS ncsfm_geometry)

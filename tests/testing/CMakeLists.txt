@@ -1,0 +1,1 @@
+ncsfm_add_test(NAME synthetic_scene SRCS synthetic_scene_test.cc LINK_LIBS ncsfm_testing)
