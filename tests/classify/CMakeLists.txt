@@ -1,0 +1,1 @@
+ncsfm_add_test(NAME canonical_frame SRCS canonical_frame_test.cc LINK_LIBS ncsfm_classify ncsfm_testing)

@@ -1,0 +1,119 @@
+#include "ncsfm/classify/canonical_frame.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "ncsfm/testing/synthetic_scene.h"
+
+namespace ncsfm {
+namespace {
+
+constexpr double kTol = 1e-10;
+
+// Reduced-form residual (MATH.md §2) of a unit-direction line in the canonical frame.
+double ReducedFormResidual(const CanonicalFrame& f, const PluckerLine& l) {
+  const Eigen::Vector3d& a = l.direction();
+  const Eigen::Vector3d& b = l.moment();
+  switch (f.camera_class) {
+    case CameraClass::kCentralFinite: return b.norm();
+    case CameraClass::kCentralInfinite: return a.head<2>().norm();
+    case CameraClass::kAxialFinite: return std::abs(b.z());
+    case CameraClass::kAxialInfinite: return std::abs(a.x());
+    case CameraClass::kXSlitFiniteFinite: return std::abs(b.z()) + std::abs(b.x() - (f.w * a.x() - f.y * a.z()));
+    case CameraClass::kXSlitFiniteInfinite: return std::abs(b.z()) + std::abs(a.z() - f.w * a.y());
+    case CameraClass::kNonCentral: return 0.0;
+  }
+  return 1.0;
+}
+
+// The frame built from the camera's defining geometry, given in a randomly moved local frame.
+bool FrameFromGeometry(const SyntheticCamera& cam, const Rigid3d& local_from_canonical, CanonicalFrame* f) {
+  const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e3 = Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d& r = local_from_canonical.rotation;
+  const PluckerLine z_axis = PluckerLine::FromPointAndDirection(Eigen::Vector3d::Zero(), e3).Transformed(local_from_canonical);
+  switch (cam.camera_class) {
+    case CameraClass::kCentralFinite: return CanonicalFrameCentralFinite(local_from_canonical.translation, f);
+    case CameraClass::kCentralInfinite: return CanonicalFrameCentralInfinite(r * e3, f);
+    case CameraClass::kAxialFinite: return CanonicalFrameAxialFinite(z_axis, f);
+    case CameraClass::kAxialInfinite: return CanonicalFrameAxialInfinite(-2.0 * (r * e1), f);
+    case CameraClass::kXSlitFiniteFinite: {
+      const PluckerLine b = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0, cam.xslit_y, 0),
+                                                               cam.second_slit_direction)
+                                .Transformed(local_from_canonical);
+      // Flipping either slit's direction must not change W (the handedness is intrinsic).
+      return CanonicalFrameXSlit(PluckerLine(-z_axis.coordinates()), b, f);
+    }
+    case CameraClass::kXSlitFiniteInfinite: {
+      const Eigen::Vector3d n(0.0, std::cos(cam.pushbroom_theta), std::sin(cam.pushbroom_theta));
+      return CanonicalFrameXSlitInfinite(z_axis, r * n, f);
+    }
+    case CameraClass::kNonCentral: *f = CanonicalFrameNonCentral(); return true;
+  }
+  return false;
+}
+
+class CanonicalFrameTest : public ::testing::TestWithParam<CameraClass> {};
+
+TEST_P(CanonicalFrameTest, PutsRaysInReducedForm) {
+  for (int seed = 0; seed < 50; ++seed) {
+    SyntheticSceneOptions options;
+    options.camera_class = GetParam();
+    options.num_correspondences = 30;
+    options.random_local_frames = true;
+    options.seed = 100 + seed;
+    const SyntheticScene scene = MakeSyntheticScene(options);
+    CanonicalFrame f;
+    ASSERT_TRUE(FrameFromGeometry(scene.camera, scene.canonical_from_local.Inverse(), &f));
+    EXPECT_EQ(f.camera_class, GetParam());
+    EXPECT_NEAR(f.canonical_from_local.rotation.determinant(), 1.0, kTol);
+    if (GetParam() == CameraClass::kXSlitFiniteFinite) {
+      EXPECT_NEAR(f.y, scene.camera.Y(), kTol);
+      EXPECT_NEAR(f.w, scene.camera.W(), kTol * (1 + std::abs(scene.camera.W())));
+    }
+    if (GetParam() == CameraClass::kXSlitFiniteInfinite) {
+      // Only |W| is intrinsic; the convention gives W <= 0.
+      EXPECT_NEAR(f.w, -std::abs(scene.camera.W()), kTol * (1 + std::abs(scene.camera.W())));
+    }
+    for (size_t i = 0; i < scene.rays1.size(); ++i) {
+      for (const Ray& ray : {scene.rays1[i], scene.rays2[i]}) {
+        EXPECT_LT(ReducedFormResidual(f, ray.ToPlucker().Transformed(f.canonical_from_local).Normalized()), kTol);
+      }
+    }
+    // Pose round trip between local and canonical frames.
+    const Rigid3d can = CanonicalPoseFromLocal(scene.cam2_from_cam1, f, f);
+    const Rigid3d back = LocalPoseFromCanonical(can, f, f);
+    EXPECT_LT((back.rotation - scene.cam2_from_cam1.rotation).norm(), kTol);
+    EXPECT_LT((back.translation - scene.cam2_from_cam1.translation).norm(), kTol);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllClasses, CanonicalFrameTest, ::testing::ValuesIn(kAllCameraClasses),
+                         [](const auto& info) {
+                           std::string name = CameraClassName(info.param);
+                           for (char& ch : name) if (ch == '-') ch = '_';
+                           return name;
+                         });
+
+TEST(CanonicalFrame, PerpendicularPushbroomHasWZero) {
+  CanonicalFrame f;
+  const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 1, 1));
+  ASSERT_TRUE(CanonicalFrameXSlitInfinite(a, Eigen::Vector3d(0, -2, -2), &f));
+  EXPECT_NEAR(f.w, 0.0, 1e-15);
+}
+
+TEST(CanonicalFrame, RejectsGeometryOfNoClass) {
+  CanonicalFrame f;
+  const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 1));
+  const PluckerLine meets = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 0));
+  const PluckerLine parallel = PluckerLine::FromPointAndDirection(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, 1));
+  EXPECT_FALSE(CanonicalFrameXSlit(a, meets, &f));
+  EXPECT_FALSE(CanonicalFrameXSlit(a, parallel, &f));
+  EXPECT_FALSE(CanonicalFrameXSlitInfinite(a, Eigen::Vector3d(1, 0, 0), &f));  // n ⟂ A: slits meet
+  EXPECT_FALSE(CanonicalFrameAxialFinite(PluckerLine::AtInfinity(Eigen::Vector3d::UnitX()), &f));
+  EXPECT_FALSE(CanonicalFrameCentralInfinite(Eigen::Vector3d::Zero(), &f));
+  EXPECT_FALSE(CanonicalFrameCentralFinite(Eigen::Vector3d(NAN, 0, 0), &f));
+}
+
+}  // namespace
+}  // namespace ncsfm
