@@ -1,5 +1,6 @@
 #include "ncsfm/testing/synthetic_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -102,6 +103,35 @@ TEST(SyntheticScene, ReproducibleBitForBit) {
   }
   options.seed = 43;
   EXPECT_NE(MakeSyntheticScene(options).rays1[0].direction, a.rays1[0].direction);
+}
+
+TEST(SyntheticScene, FieldOfViewKeepsPointsInsideBothCones) {
+  SyntheticSceneOptions options;
+  options.camera_class = CameraClass::kCentralFinite;
+  options.max_view_angle_rad = 0.5;
+  options.max_rotation_rad = 0.4;
+  double widest = 0.0;
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    options.seed = seed;
+    const SyntheticScene scene = MakeSyntheticScene(options);
+    ASSERT_EQ(scene.rays1.size(), 100u);
+    for (size_t i = 0; i < scene.rays1.size(); ++i) {
+      const double angle1 = AngleBetweenVectors(scene.rays1[i].direction, Eigen::Vector3d::UnitZ());
+      const double angle2 = AngleBetweenVectors(scene.rays2[i].direction, Eigen::Vector3d::UnitZ());
+      EXPECT_LE(angle1, 0.5 + 1e-12);
+      EXPECT_LE(angle2, 0.5 + 1e-12);
+      widest = std::max(widest, angle1);
+    }
+  }
+  EXPECT_GT(widest, 0.45);  // the cone is filled, not just its axis
+  // The default (pi) leaves scenes unchanged: the whole sphere is used.
+  SyntheticSceneOptions whole;
+  whole.camera_class = CameraClass::kCentralFinite;
+  whole.num_correspondences = 200;
+  const SyntheticScene scene = MakeSyntheticScene(whole);
+  int behind = 0;
+  for (const Ray& r : scene.rays1) behind += r.direction.z() < 0.0;
+  EXPECT_GT(behind, 50);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllClasses, SyntheticSceneTest, ::testing::ValuesIn(kAllCameraClasses),

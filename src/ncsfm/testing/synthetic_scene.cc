@@ -1,5 +1,6 @@
 #include "ncsfm/testing/synthetic_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glog/logging.h>
@@ -32,8 +33,8 @@ double SyntheticCamera::W() const {
 
 bool SyntheticCamera::RayThrough(const Eigen::Vector3d& point, const Ray* reuse, ncsfm::Random* rng,
                                  Ray* ray) const {
-  const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e3 = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d origin;
+  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   switch (camera_class) {
     case CameraClass::kCentralFinite:
       origin.setZero();
@@ -160,7 +161,19 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
       const double half = 0.6 * plane_d;
       return plane_d * plane_n + rng.Uniform(-half, half) * plane_u + rng.Uniform(-half, half) * plane_v;
     }
+    if (options.max_view_angle_rad < M_PI) {
+      // Uniform on the spherical cap: cos(angle) uniform in [cos(max), 1].
+      const double cos_angle = rng.Uniform(std::cos(options.max_view_angle_rad), 1.0);
+      const double azimuth = rng.Uniform(0.0, 2.0 * M_PI);
+      const double sin_angle = std::sqrt(std::max(0.0, 1.0 - cos_angle * cos_angle));
+      const Eigen::Vector3d direction(sin_angle * std::cos(azimuth), sin_angle * std::sin(azimuth), cos_angle);
+      return direction * rng.Uniform(options.min_depth, options.max_depth);
+    }
     return rng.UnitVector3() * rng.Uniform(options.min_depth, options.max_depth);
+  };
+  auto in_view = [&](const Eigen::Vector3d& x) {
+    return options.max_view_angle_rad >= M_PI ||
+           std::atan2(x.head<2>().norm(), x.z()) <= options.max_view_angle_rad;
   };
   auto noisy = [&](const Ray& clean, const Eigen::Vector3d& point, Ray* out) -> bool {
     if (options.noise_rad <= 0.0) {
@@ -188,6 +201,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
     CHECK_LT(++attempts, 1000 * (n + 10)) << "cannot place points for class " << CameraClassName(camera.camera_class);
     const Eigen::Vector3d x1 = draw_point();
     const Eigen::Vector3d x2 = pose * x1;
+    if (!in_view(x1) || !in_view(x2)) continue;
     Ray clean1, clean2, ray1, ray2;
     if (!camera.RayThrough(x1, nullptr, &rng, &clean1) || !camera.RayThrough(x2, nullptr, &rng, &clean2)) continue;
     if (!noisy(clean1, x1, &ray1) || !noisy(clean2, x2, &ray2)) continue;

@@ -61,6 +61,11 @@ struct SyntheticSceneOptions {
   double min_depth = 4.0;                 // points at distance [min, max] from the canonical origin
   double max_depth = 9.0;
   bool planar_scene = false;              // all points on one plane (a calibration board)
+  // Field of view: if < pi, points are drawn only within this angle of +e3 as seen from the canonical
+  // origin of view 1 (uniform over the cone; planar scenes are filtered instead), and kept only if they are
+  // within it in view 2 as well (a pinhole-like camera looking along +e3). pi (the default) = the whole
+  // sphere, as before.
+  double max_view_angle_rad = M_PI;
   bool random_local_frames = false;       // express the rays in a randomly moved local frame
   uint64_t seed = 0;
 };

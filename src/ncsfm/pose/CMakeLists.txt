@@ -1,0 +1,5 @@
+ncsfm_add_library(NAME ncsfm_pose
+  SRCS
+    # Central cameras (finite and infinite centre).
+    pose_from_central_essential.cc
+  PUBLIC_LINK_LIBS ncsfm_solvers)

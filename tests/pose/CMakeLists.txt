@@ -1,0 +1,3 @@
+# Central cameras (finite and infinite centre).
+ncsfm_add_test(NAME pose_from_central_essential SRCS pose_from_central_essential_test.cc
+  LINK_LIBS ncsfm_pose ncsfm_testing)
