@@ -1,1 +1,3 @@
 ncsfm_add_test(NAME canonical_frame SRCS canonical_frame_test.cc LINK_LIBS ncsfm_classify ncsfm_testing)
+ncsfm_add_test(NAME classify_rays SRCS classify_rays_test.cc LINK_LIBS ncsfm_classify ncsfm_testing)
+ncsfm_add_test(NAME transversal_lines SRCS transversal_lines_test.cc LINK_LIBS ncsfm_classify)

@@ -1,3 +1,3 @@
 ncsfm_add_library(NAME ncsfm_classify
-  SRCS camera_class.cc canonical_frame.cc
-  PUBLIC_LINK_LIBS ncsfm_geometry)
+  SRCS camera_class.cc canonical_frame.cc classify_rays.cc transversal_lines.cc
+  PUBLIC_LINK_LIBS ncsfm_geometry ncsfm_util)
