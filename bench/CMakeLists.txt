@@ -1,1 +1,5 @@
-
+# Micro-benchmarks (Google Benchmark): each ncsfm solver next to the OpenGV solver for the same data.
+add_executable(ncsfm_bench_linear_solvers linear_solvers_benchmark.cc)
+target_compile_options(ncsfm_bench_linear_solvers PRIVATE -Wall -Wextra)
+target_link_libraries(ncsfm_bench_linear_solvers PRIVATE ncsfm_pose ncsfm_solvers ncsfm_testing opengv
+                      benchmark::benchmark)

@@ -1,3 +1,7 @@
 ncsfm_add_library(NAME ncsfm_solvers
   SRCS null_space.cc
+       # Non-central family (n, af, ai): linear essential solvers.
+       essential_noncentral_17pt.cc
+       essential_axial_16pt.cc
+       essential_axial_infinite_11pt.cc
   PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry)

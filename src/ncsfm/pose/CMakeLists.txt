@@ -1,0 +1,6 @@
+ncsfm_add_library(NAME ncsfm_pose
+  SRCS
+       # Non-central family (n, af, ai): pose from the linear essential matrices.
+       pose_from_noncentral_essential.cc
+       pose_from_axial_essential.cc
+  PUBLIC_LINK_LIBS ncsfm_solvers)
