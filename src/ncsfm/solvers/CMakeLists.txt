@@ -1,5 +1,9 @@
 ncsfm_add_library(NAME ncsfm_solvers
   SRCS null_space.cc
+    # Non-central family (n, af, ai): linear essential solvers.
+    essential_noncentral_17pt.cc
+    essential_axial_16pt.cc
+    essential_axial_infinite_11pt.cc
     # Central cameras (finite and infinite centre).
     essential_central_8pt.cc
     essential_central_infinite_4pt.cc
