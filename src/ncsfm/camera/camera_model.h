@@ -40,7 +40,7 @@ const char* ProjectionStatusName(ProjectionStatus status);
 // Every model reports its Sturm class (camera_class) and the canonical frame of that class
 // (canonical_frame, MATH.md §6), computed from the model's own parameters, never fitted to its rays.
 //
-// Models are immutable once created except through SetParams; all methods are const and thread-safe.
+// Models change only through SetParams; their const methods are thread-safe (no mutable state).
 class CameraModel {
  public:
   virtual ~CameraModel() = default;

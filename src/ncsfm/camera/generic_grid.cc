@@ -155,8 +155,9 @@ bool GenericGridModel::RayAtGrid(double gx, double gy, Ray* ray) const {
   const Data& data = *data_;
   const RayGrid& grid = *data.grid;
   const int cols = grid.num_cols, rows = grid.num_rows;
-  const int j = std::clamp(static_cast<int>(std::floor(gx)), 0, cols - 2);
-  const int i = std::clamp(static_cast<int>(std::floor(gy)), 0, rows - 2);
+  if (!std::isfinite(gx) || !std::isfinite(gy)) return false;
+  const int j = static_cast<int>(std::clamp(std::floor(gx), 0.0, cols - 2.0));
+  const int i = static_cast<int>(std::clamp(std::floor(gy), 0.0, rows - 2.0));
   const Eigen::Vector4d wx = CatmullRom(gx - j), wy = CatmullRom(gy - i);
   // Node features with ghost nodes: quadratic extrapolation (linear on a 2-node axis).
   const auto column_value = [&](int r, int col) -> Features {
