@@ -121,3 +121,23 @@ TEST_F(AtomicFileTest, BareFileNameUsesTheCurrentDirectory) {
 
 }  // namespace
 }  // namespace ncsfm
+
+namespace ncsfm {
+namespace {
+
+TEST(ReadFileToString, ReadsWhatWasWrittenAndNamesMissingFiles) {
+  const std::string path = ::testing::TempDir() + "/ncsfm_read_file_to_string.bin";
+  const std::string bytes("a\0b\r\nc", 6);
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(path, bytes, &error)) << error;
+  std::string read = "unchanged";
+  ASSERT_TRUE(ReadFileToString(path, &read, &error)) << error;
+  EXPECT_EQ(read, bytes);
+  read = "unchanged";
+  EXPECT_FALSE(ReadFileToString(path + ".missing", &read, &error));
+  EXPECT_NE(error.find(path + ".missing: cannot open"), std::string::npos) << error;
+  EXPECT_EQ(read, "unchanged");
+}
+
+}  // namespace
+}  // namespace ncsfm

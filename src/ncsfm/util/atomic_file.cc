@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace ncsfm {
@@ -105,6 +107,22 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents, s
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
+  return true;
+}
+
+bool ReadFileToString(const std::string& path, std::string* contents, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    SetError(error, path, "cannot open", errno);
+    return false;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) {
+    SetError(error, path, "read failed", errno);
+    return false;
+  }
+  *contents = buffer.str();
   return true;
 }
 

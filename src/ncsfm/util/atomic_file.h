@@ -19,6 +19,10 @@ namespace ncsfm {
 // Never throws; thread-safe (distinct temporary names per call).
 bool WriteFileAtomically(const std::string& path, const std::string& contents, std::string* error);
 
+// Reads a whole file into *contents (binary). On failure returns false with "<path>: <what>: <reason>"
+// and leaves *contents untouched.
+bool ReadFileToString(const std::string& path, std::string* contents, std::string* error);
+
 }  // namespace ncsfm
 
 #endif  // NCSFM_UTIL_ATOMIC_FILE_H_
