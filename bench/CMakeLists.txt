@@ -3,3 +3,6 @@ add_executable(ncsfm_bench_linear_solvers linear_solvers_benchmark.cc)
 target_compile_options(ncsfm_bench_linear_solvers PRIVATE -Wall -Wextra)
 target_link_libraries(ncsfm_bench_linear_solvers PRIVATE ncsfm_pose ncsfm_solvers ncsfm_testing opengv
                       benchmark::benchmark)
+
+# The synthetic benchmark runner ncsfm_bench (ncsfm and OpenGV side by side).
+add_subdirectory(runner)
