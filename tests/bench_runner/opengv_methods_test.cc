@@ -1,6 +1,5 @@
 #include "bench/runner/opengv_methods.h"
 
-#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -168,13 +167,13 @@ TEST(OpenGVMethods, RansacStopsAtTheCpuTimeLimit) {
   Trial trial = MakeTestTrial(Family::kPinhole, 100, 0.5, 0.0, 41);
   trial.problem.options.ransac_max_iterations = 100000;
   trial.problem.options.cpu_time_limit_us = 20000.0;
-  const auto start = std::chrono::steady_clock::now();
+  // The limit is on CPU time, checked between samples; wall time is not asserted (unit tests do not time
+  // things: the machine may be loaded). Without the limit this call would run for minutes.
   MethodOutput output;
   EXPECT_FALSE(Get("opengv_ransac_6pt")->Solve(trial.problem, &output));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(output.timed_out);
   EXPECT_TRUE(output.cam2_from_cam1.empty());
-  EXPECT_LT(seconds, 2.0);
+  EXPECT_LT(output.num_iterations, 100000);
 }
 
 TEST(OpenGVMethods, TooFewCorrespondencesFail) {
