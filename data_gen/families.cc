@@ -1,0 +1,304 @@
+#include "data_gen/families.h"
+
+#include <cmath>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "data_gen/number_text.h"
+#include "data_gen/spherical_mirror.h"
+#include "ncsfm/testing/synthetic_scene.h"
+
+namespace ncsfm {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// ---- Family parameters.
+
+constexpr double kPinholeViewAngleDeg = 60.0;
+constexpr double kStereoBarSpacing = 0.3;        // m, between neighbouring centres, +-20%
+constexpr double kRigCentreStddev = 0.3;         // m, per axis
+constexpr double kRigMaxTiltRad = 20.0 * kDegToRad;
+constexpr double kRigViewAngleDeg = 50.0;
+constexpr double kRingRadius = 0.3;              // m, divergent rig
+constexpr double kDivergentViewAngleFraction = 0.9;  // of the non-overlap limit 180 / N degrees
+constexpr double kEyeBodyRadius = 0.05;          // m
+constexpr double kRandomRaysRadius = 0.5;        // m
+constexpr int kMaxCameras = 64;
+
+std::string FamilyPrefix(const char* name) { return std::string("family ") + name + ": "; }
+
+void NoDefaults(WorldOptions* /*options*/) {}
+bool NoCheck(const WorldOptions& /*options*/, std::string* /*error*/) { return true; }
+
+bool CheckViewAngle(const char* family, const WorldOptions& o, double max_deg, std::string* error) {
+  if (!(o.max_view_angle_deg > 0.0 && o.max_view_angle_deg <= max_deg)) {
+    *error = FamilyPrefix(family) + "max_view_angle_deg must be in (0, " + internal::ShortestDouble(max_deg) + "], got " +
+             internal::ShortestDouble(o.max_view_angle_deg);
+    return false;
+  }
+  return true;
+}
+
+bool CheckNumCameras(const char* family, const WorldOptions& o, int min, const char* why, std::string* error) {
+  if (o.num_cameras < min || o.num_cameras > kMaxCameras) {
+    *error = FamilyPrefix(family) + "num_cameras must be in [" + std::to_string(min) + ", " +
+             std::to_string(kMaxCameras) + "] (" + why + "), got " + std::to_string(o.num_cameras);
+    return false;
+  }
+  return true;
+}
+
+// frame_from_pinhole for a pinhole looking along `axis` (unit), with its y axis as close to `up` as
+// possible (any perpendicular if up is parallel to axis).
+Eigen::Matrix3d LookingAlong(const Eigen::Vector3d& axis, const Eigen::Vector3d& up) {
+  constexpr double kParallel = 1e-9;
+  Eigen::Vector3d y = up - up.dot(axis) * axis;
+  if (y.norm() < kParallel) y = axis.unitOrthogonal();
+  y.normalize();
+  Eigen::Matrix3d r;
+  r.col(0) = y.cross(axis);
+  r.col(1) = y;
+  r.col(2) = axis;
+  return r;
+}
+
+// A bound on the distance of the scene points of both views from the camera frame's origin:
+// points are within 1.5 max_depth of it (planar patches included), and the motion moves them by at
+// most max_translation. Cameras whose rays may start anywhere (on a slit, say) keep their origins
+// within it.
+double SceneRadius(const WorldOptions& o) { return 1.5 * o.max_depth + o.max_translation; }
+
+// ---- pinhole
+std::unique_ptr<WorldCamera> MakePinhole(const WorldOptions& o, Random* /*rng*/) {
+  PinholeElement e;
+  e.max_view_angle_rad = o.max_view_angle_deg * kDegToRad;
+  return std::make_unique<PinholeSetCamera>(CameraClass::kCentralFinite, std::vector<PinholeElement>{e}, o.focal_px);
+}
+
+// ---- orthographic
+std::unique_ptr<WorldCamera> MakeOrthographic(const WorldOptions& o, Random* /*rng*/) {
+  // Behind every scene point of both views.
+  return std::make_unique<OrthographicCamera>(-(SceneRadius(o) + 1.0));
+}
+
+// ---- stereo_bar
+std::unique_ptr<WorldCamera> MakeStereoBar(const WorldOptions& o, Random* rng) {
+  std::vector<PinholeElement> elements(o.num_cameras);
+  double z = 0.0, sum = 0.0;
+  for (int k = 0; k < o.num_cameras; ++k) {
+    if (k > 0) z += kStereoBarSpacing * rng->Uniform(0.8, 1.2);
+    elements[k].centre = Eigen::Vector3d(0.0, 0.0, z);
+    sum += z;
+  }
+  for (PinholeElement& e : elements) {
+    e.centre.z() -= sum / o.num_cameras;
+    e.frame_from_pinhole = LookingAlong(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ());
+    e.max_view_angle_rad = o.max_view_angle_deg * kDegToRad;
+  }
+  return std::make_unique<PinholeSetCamera>(CameraClass::kAxialFinite, std::move(elements));
+}
+
+// ---- rig (overlapping fields of view)
+std::unique_ptr<WorldCamera> MakeRig(const WorldOptions& o, Random* rng) {
+  std::vector<PinholeElement> elements(o.num_cameras);
+  for (PinholeElement& e : elements) {
+    e.centre = rng->NormalVector3(kRigCentreStddev);
+    const Eigen::Vector3d axis = rng->RandomRotation(kRigMaxTiltRad) * Eigen::Vector3d::UnitZ();
+    e.frame_from_pinhole = LookingAlong(axis, Eigen::Vector3d::UnitY());
+    e.max_view_angle_rad = o.max_view_angle_deg * kDegToRad;
+  }
+  return std::make_unique<PinholeSetCamera>(CameraClass::kNonCentral, std::move(elements));
+}
+
+// ---- rig_divergent (non-overlapping fields of view on a ring, looking outwards)
+void DivergentDefaults(WorldOptions* o) {
+  if (o->num_cameras == 0) o->num_cameras = 4;
+  if (o->max_view_angle_deg == 0.0) o->max_view_angle_deg = kDivergentViewAngleFraction * 180.0 / o->num_cameras;
+}
+bool CheckDivergent(const WorldOptions& o, std::string* error) {
+  if (!CheckNumCameras("rig_divergent", o, 3, "2 centres make an axial camera", error)) return false;
+  // A cone whose apex lies on its axis, 0.3 m out from the origin, is contained in the cone of the
+  // same axis and half-angle from the origin; those about horizontal axes 360/N degrees apart are
+  // disjoint iff alpha < 180/N.
+  if (!(o.max_view_angle_deg < 180.0 / o.num_cameras) || !(o.max_view_angle_deg > 0.0)) {
+    *error = "family rig_divergent: max_view_angle_deg must be in (0, 180/num_cameras) = (0, " +
+             internal::ShortestDouble(180.0 / o.num_cameras) + ") so that the fields of view do not overlap, got " +
+             internal::ShortestDouble(o.max_view_angle_deg);
+    return false;
+  }
+  return true;
+}
+std::unique_ptr<WorldCamera> MakeDivergentRig(const WorldOptions& o, Random* /*rng*/) {
+  std::vector<PinholeElement> elements(o.num_cameras);
+  for (int k = 0; k < o.num_cameras; ++k) {
+    const double azimuth = 2.0 * M_PI * k / o.num_cameras;
+    const Eigen::Vector3d axis(std::cos(azimuth), std::sin(azimuth), 0.0);
+    elements[k].centre = kRingRadius * axis;
+    elements[k].frame_from_pinhole = LookingAlong(axis, Eigen::Vector3d::UnitZ());
+    elements[k].max_view_angle_rad = o.max_view_angle_deg * kDegToRad;
+  }
+  return std::make_unique<PinholeSetCamera>(CameraClass::kNonCentral, std::move(elements));
+}
+
+// ---- spherical_mirror
+std::unique_ptr<WorldCamera> MakeSphericalMirror(const WorldOptions& /*o*/, Random* rng) {
+  SphereMirror mirror;
+  mirror.radius = rng->Uniform(0.15, 0.3);
+  const double distance = rng->Uniform(0.6, 1.0);
+  return std::make_unique<SphericalMirrorCamera>(CameraClass::kAxialFinite, Eigen::Vector3d(0.0, 0.0, -distance),
+                                                 std::vector<SphereMirror>{mirror}, kEyeBodyRadius,
+                                                 Eigen::Vector3d::UnitX());
+}
+
+// ---- two_sphere_mirrors
+std::unique_ptr<WorldCamera> MakeTwoSphereMirrors(const WorldOptions& /*o*/, Random* rng) {
+  std::vector<SphereMirror> mirrors(2);
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    // |x| >= 0.3 and radius <= 0.25: the spheres are >= 0.1 m apart; z >= 0.8: the eye is outside.
+    mirrors[k].centre = Eigen::Vector3d(side * rng->Uniform(0.3, 0.45), rng->Uniform(-0.05, 0.05), rng->Uniform(0.8, 1.2));
+    mirrors[k].radius = rng->Uniform(0.15, 0.25);
+  }
+  return std::make_unique<SphericalMirrorCamera>(CameraClass::kNonCentral, Eigen::Vector3d::Zero(), std::move(mirrors),
+                                                 kEyeBodyRadius, Eigen::Vector3d::UnitY());
+}
+
+// ---- Families built on testing/synthetic_scene.h's SyntheticCamera.
+
+std::unique_ptr<WorldCamera> MakeAxialInfinite(const WorldOptions& o, Random* /*rng*/) {
+  SyntheticCamera camera;
+  camera.camera_class = CameraClass::kAxialInfinite;
+  return std::make_unique<SyntheticCameraAdapter>(camera, 0.0, SceneRadius(o));
+}
+
+std::unique_ptr<WorldCamera> MakeXSlit(const WorldOptions& o, Random* rng) {
+  SyntheticCamera camera;
+  camera.camera_class = CameraClass::kXSlitFiniteFinite;
+  camera.xslit_y = rng->Uniform(0.5, 1.5);
+  // Second slit at 0.4 .. pi - 0.4 rad from the first, either handedness.
+  const double angle = rng->Uniform(0.4, M_PI - 0.4) * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
+  camera.second_slit_direction = Eigen::Vector3d(std::sin(angle), 0.0, std::cos(angle));
+  return std::make_unique<SyntheticCameraAdapter>(camera, camera.W(), SceneRadius(o));
+}
+
+std::unique_ptr<WorldCamera> MakePushbroom(const WorldOptions& o, Random* rng) {
+  SyntheticCamera camera;
+  camera.camera_class = CameraClass::kXSlitFiniteInfinite;
+  // Oblique planes: theta at 0.2 .. pi/2 - 0.4 rad from pi/2 (|W| = |cot theta| in [0.2, 2.4]).
+  const double off = rng->Uniform(0.2, M_PI / 2 - 0.4) * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
+  camera.pushbroom_theta = M_PI / 2 + off;
+  return std::make_unique<SyntheticCameraAdapter>(camera, -std::abs(camera.W()), SceneRadius(o));
+}
+
+std::unique_ptr<WorldCamera> MakePerpendicularPushbroom(const WorldOptions& o, Random* /*rng*/) {
+  SyntheticCamera camera;
+  camera.camera_class = CameraClass::kXSlitFiniteInfinite;
+  camera.pushbroom_theta = M_PI / 2;  // planes perpendicular to the finite slit: W = 0
+  return std::make_unique<SyntheticCameraAdapter>(camera, 0.0, SceneRadius(o));
+}
+
+std::unique_ptr<WorldCamera> MakeRandomRays(const WorldOptions& o, Random* /*rng*/) {
+  SyntheticCamera camera;
+  camera.camera_class = CameraClass::kNonCentral;
+  camera.rig_radius = kRandomRaysRadius;
+  return std::make_unique<SyntheticCameraAdapter>(camera, 0.0, SceneRadius(o));
+}
+
+std::vector<WorldFamily> BuildFamilies() {
+  return {
+      {"pinhole", CameraClass::kCentralFinite,
+       "one pinhole at the origin looking along +z, circular field of view (default half-angle 60 deg); "
+       "pixel model x = f X/Z, y = f Y/Z (focal_px)",
+       false, true, true,
+       [](WorldOptions* o) { if (o->max_view_angle_deg == 0.0) o->max_view_angle_deg = kPinholeViewAngleDeg; },
+       [](const WorldOptions& o, std::string* e) { return CheckViewAngle("pinhole", o, 89.0, e); }, MakePinhole},
+      {"orthographic", CameraClass::kCentralInfinite,
+       "telecentric camera: rays along +z from an image plane behind the whole scene", false, false, false,
+       NoDefaults, NoCheck, MakeOrthographic},
+      {"stereo_bar", CameraClass::kAxialFinite,
+       "num_cameras (default 2) pinholes with collinear centres on the z axis, 0.3 m +-20% apart, all looking "
+       "along +x (default half-angle 60 deg)",
+       true, true, false,
+       [](WorldOptions* o) {
+         if (o->num_cameras == 0) o->num_cameras = 2;
+         if (o->max_view_angle_deg == 0.0) o->max_view_angle_deg = kPinholeViewAngleDeg;
+       },
+       [](const WorldOptions& o, std::string* e) {
+         return CheckNumCameras("stereo_bar", o, 2, "one pinhole is central", e) &&
+                CheckViewAngle("stereo_bar", o, 180.0, e);
+       },
+       MakeStereoBar},
+      {"spherical_mirror", CameraClass::kAxialFinite,
+       "pinhole at (0, 0, -d), d in [0.6, 1] m, looking at a convex spherical mirror of radius [0.15, 0.3] m "
+       "centred at the origin; exact reflection, axis = z",
+       false, false, false, NoDefaults, NoCheck, MakeSphericalMirror},
+      {"axial_infinite", CameraClass::kAxialInfinite,
+       "rays perpendicular to e1 (they meet the line at infinity (0, e1)), any position", false, false, false,
+       NoDefaults, NoCheck, MakeAxialInfinite},
+      {"xslit", CameraClass::kXSlitFiniteFinite,
+       "crossed-slit camera: slit A = z axis, slit B through (0, Y, 0), Y in [0.5, 1.5] m, at 0.4 to pi - 0.4 "
+       "rad from A",
+       false, false, false, NoDefaults, NoCheck, MakeXSlit},
+      {"pushbroom", CameraClass::kXSlitFiniteInfinite,
+       "oblique pushbroom: rays meet the z axis and lie in planes at 0.2 to 1.17 rad from perpendicular to it "
+       "(W != 0)",
+       false, false, false, NoDefaults, NoCheck, MakePushbroom},
+      {"pushbroom_perpendicular", CameraClass::kXSlitFiniteInfinite,
+       "classic pushbroom: rays meet the z axis in planes perpendicular to it (W = 0: twofold pose ambiguity)",
+       false, false, false, NoDefaults, NoCheck, MakePerpendicularPushbroom},
+      {"rig", CameraClass::kNonCentral,
+       "num_cameras (default 4) pinholes with centres N(0, 0.3^2) m, looking along +z tilted by up to 20 deg, "
+       "overlapping fields of view (default half-angle 50 deg)",
+       true, true, false,
+       [](WorldOptions* o) {
+         if (o->num_cameras == 0) o->num_cameras = 4;
+         if (o->max_view_angle_deg == 0.0) o->max_view_angle_deg = kRigViewAngleDeg;
+       },
+       [](const WorldOptions& o, std::string* e) {
+         return CheckNumCameras("rig", o, 3, "2 centres make an axial camera", e) &&
+                CheckViewAngle("rig", o, 180.0, e);
+       },
+       MakeRig},
+      {"rig_divergent", CameraClass::kNonCentral,
+       "num_cameras (default 4) pinholes on a ring of radius 0.3 m looking outwards, non-overlapping fields of "
+       "view (default half-angle 0.9 * 180/num_cameras deg): correspondences come from the camera pairs that "
+       "see the same point",
+       true, true, false, DivergentDefaults, CheckDivergent, MakeDivergentRig},
+      {"random_rays", CameraClass::kNonCentral,
+       "generic non-central rays: a fresh origin per ray, uniform in a ball of radius 0.5 m", false, false, false,
+       NoDefaults, NoCheck, MakeRandomRays},
+      {"two_sphere_mirrors", CameraClass::kNonCentral,
+       "one pinhole at the origin and two convex spherical mirrors in front of it (catadioptric stereo): two "
+       "different axes, so no line meets all rays",
+       false, false, false, NoDefaults, NoCheck, MakeTwoSphereMirrors},
+  };
+}
+
+}  // namespace
+
+const std::vector<WorldFamily>& WorldFamilies() {
+  static const std::vector<WorldFamily>* const families = new std::vector<WorldFamily>(BuildFamilies());
+  return *families;
+}
+
+const WorldFamily* FindWorldFamily(const std::string& name) {
+  for (const WorldFamily& f : WorldFamilies()) {
+    if (name == f.name) return &f;
+  }
+  return nullptr;
+}
+
+bool MotionAppliesTo(WorldMotion motion, CameraClass camera_class) {
+  switch (motion) {
+    case WorldMotion::kCoincidentAxes: return camera_class == CameraClass::kAxialFinite;
+    case WorldMotion::kSameInfiniteAxis: return camera_class == CameraClass::kAxialInfinite;
+    case WorldMotion::kGeneric:
+    case WorldMotion::kPureRotation:
+    case WorldMotion::kPureTranslation: return true;
+  }
+  return false;
+}
+
+}  // namespace ncsfm

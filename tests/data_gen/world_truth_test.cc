@@ -1,0 +1,250 @@
+#include "data_gen/world_truth.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "data_gen_test_util.h"
+#include "ncsfm/io/match_file.h"
+#include "ncsfm/io/ray_file.h"
+#include "ncsfm/io/result_json.h"
+
+namespace ncsfm {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::Pair;
+using ::testing::StartsWith;
+using testing_data_gen::Options;
+using testing_data_gen::SameBits;
+using testing_data_gen::SameRays;
+using Json = nlohmann::json;
+
+class WorldTruthTest : public testing_data_gen::ScratchDirTest {
+ protected:
+  SyntheticWorld Generate(const WorldOptions& o) {
+    SyntheticWorld w;
+    const Status s = GenerateWorld(o, &w);
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    return w;
+  }
+  WorldFilePaths Write(const SyntheticWorld& w, const std::string& name, bool matches = false) {
+    WorldFilePaths paths;
+    std::string error;
+    EXPECT_TRUE(WriteWorldFiles(w, Path(name), matches, &paths, &error)) << error;
+    return paths;
+  }
+};
+
+void ExpectSameResult(const CalibrationResult& a, const CalibrationResult& b) {
+  EXPECT_EQ(a.format, b.format);
+  EXPECT_EQ(a.camera_class, b.camera_class);
+  EXPECT_EQ(a.camera_class_detail, b.camera_class_detail);
+  EXPECT_EQ(a.essential_size, b.essential_size);
+  EXPECT_TRUE(SameBits(a.rotation, b.rotation));
+  EXPECT_TRUE(SameBits(a.translation, b.translation));
+  EXPECT_EQ(a.num_correspondences, b.num_correspondences);
+  EXPECT_EQ(a.num_inliers, b.num_inliers);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_TRUE(SameBits(a.rms_angular_error_deg, b.rms_angular_error_deg));
+  EXPECT_EQ(a.translation_scale_observable, b.translation_scale_observable);
+  EXPECT_EQ(a.unobservable, b.unobservable);
+  ASSERT_EQ(a.xslit.has_value(), b.xslit.has_value());
+  if (a.xslit.has_value()) {
+    EXPECT_TRUE(SameBits(a.xslit->w1, b.xslit->w1));
+    EXPECT_TRUE(SameBits(a.xslit->y1, b.xslit->y1));
+    EXPECT_TRUE(SameBits(a.xslit->w2, b.xslit->w2));
+    EXPECT_TRUE(SameBits(a.xslit->y2, b.xslit->y2));
+  }
+  EXPECT_EQ(a.version, b.version);
+  EXPECT_EQ(a.message, b.message);
+}
+
+TEST_F(WorldTruthTest, FilesReadBackIdentically) {
+  for (const WorldFamily& family : WorldFamilies()) {
+    WorldOptions o = Options(family.name, 12);
+    o.noise_rad = 1e-3;
+    o.outlier_ratio = 0.1;
+    o.random_local_frames = true;
+    const SyntheticWorld w = Generate(o);
+    const WorldFilePaths paths = Write(w, family.name);
+    EXPECT_EQ(paths.rays, Path(std::string(family.name) + ".rays"));
+    EXPECT_EQ(paths.truth, Path(std::string(family.name) + ".truth.json"));
+    EXPECT_TRUE(paths.matches.empty());
+
+    RayCorrespondences rays;
+    std::string error;
+    ASSERT_TRUE(ReadRayFile(paths.rays, &rays, &error)) << error;
+    EXPECT_TRUE(SameRays(rays.rays1, w.rays1)) << family.name;
+    EXPECT_TRUE(SameRays(rays.rays2, w.rays2)) << family.name;
+    EXPECT_EQ(rays.units(), "m");
+    EXPECT_EQ(rays.camera_hint(), CameraFamilyName(family.camera_class));
+    EXPECT_EQ(rays.source(), WorldCommandLine(w.options));
+    EXPECT_EQ(FindMetadata(rays.metadata, "camera_class"), CameraClassName(family.camera_class));
+    EXPECT_EQ(FindMetadata(rays.metadata, "family"), family.name);
+
+    CalibrationResult truth;
+    ASSERT_TRUE(ReadCalibrationResult(paths.truth, &truth, &error)) << error;
+    ExpectSameResult(truth, MakeTruthResult(w));
+  }
+}
+
+TEST_F(WorldTruthTest, TruthHasTheResultKeysAndTheGenerator) {
+  WorldOptions o = Options("xslit", 4);
+  o.noise_rad = 5e-4;
+  o.outlier_ratio = 0.2;
+  o.random_local_frames = true;
+  const SyntheticWorld w = Generate(o);
+  const CalibrationResult r = MakeTruthResult(w);
+  EXPECT_EQ(r.camera_class, "x-slit");
+  EXPECT_EQ(r.camera_class_detail, "x-slit-finite-finite");
+  EXPECT_EQ(r.essential_size, 4);
+  EXPECT_EQ(r.num_correspondences, 200);
+  EXPECT_EQ(r.num_inliers, 160);
+  EXPECT_EQ(r.inliers, w.InlierIndices());
+  EXPECT_TRUE(SameBits(r.rms_angular_error_deg, w.rms_angular_noise_rad * 180.0 / M_PI));
+  EXPECT_EQ(r.translation_scale_observable, true);
+  EXPECT_TRUE(r.unobservable.empty());
+  ASSERT_TRUE(r.xslit.has_value());
+  EXPECT_EQ(r.xslit->w1, w.camera->xslit_w());
+  EXPECT_EQ(r.xslit->y2, w.camera->xslit_y());
+  EXPECT_TRUE(SameBits(r.rotation, w.cam2_from_cam1.rotation));
+  EXPECT_THAT(r.version, StartsWith("ncsfm_datagen "));
+
+  std::string json, error;
+  ASSERT_TRUE(FormatTruthJson(w, &json, &error)) << error;
+  std::string plain;
+  ASSERT_TRUE(FormatCalibrationResult(r, &plain, &error));
+  // The result part is exactly what the calibration tool's writer produces.
+  EXPECT_EQ(json.compare(0, plain.size() - 3, plain, 0, plain.size() - 3), 0);
+  const Json j = Json::parse(json);
+  const Json& g = j.at("generator");
+  EXPECT_EQ(g.at("family"), "xslit");
+  EXPECT_EQ(g.at("motion"), "generic");
+  EXPECT_EQ(g.at("seed"), 4);
+  EXPECT_EQ(g.at("command"), WorldCommandLine(w.options));
+  EXPECT_EQ(g.at("options").at("noise_rad").get<double>(), 5e-4);
+  EXPECT_EQ(g.at("options").at("random_local_frames"), true);
+  EXPECT_EQ(g.at("outliers").get<std::vector<int>>(), w.OutlierIndices());
+  EXPECT_EQ(g.at("rms_angular_noise_rad").get<double>(), w.rms_angular_noise_rad);
+  const Json& c = g.at("canonical_from_local");
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      EXPECT_EQ(c.at("rotation").at(row).at(col).get<double>(), w.canonical_from_local.rotation(row, col));
+    }
+    EXPECT_EQ(c.at("translation").at(row).get<double>(), w.canonical_from_local.translation(row));
+    EXPECT_EQ(g.at("canonical_cam2_from_cam1").at("translation").at(row).get<double>(),
+              w.canonical_cam2_from_cam1.translation(row));
+  }
+  EXPECT_EQ(g.at("camera").at("slit_b_point").at(1).get<double>(), w.camera->xslit_y());
+  EXPECT_EQ(g.at("camera").at("max_origin_distance").get<double>(), 1.5 * 9.0 + 1.5);
+}
+
+TEST_F(WorldTruthTest, UnobservableComponentsOfDegenerateMotions) {
+  struct Case {
+    const char* family;
+    WorldMotion motion;
+    std::vector<std::string> unobservable;
+    bool scale_observable;
+  };
+  const Case cases[] = {
+      {"stereo_bar", WorldMotion::kCoincidentAxes, {"translation_along_axis"}, true},
+      {"spherical_mirror", WorldMotion::kGeneric, {}, true},
+      {"axial_infinite", WorldMotion::kSameInfiniteAxis, {"rotation_about_infinite_axis", "translation_transverse"}, true},
+      {"pinhole", WorldMotion::kPureRotation, {"translation_scale", "translation_direction"}, false},
+      {"orthographic", WorldMotion::kGeneric, {"rotation_about_infinite_axis", "translation_transverse"}, false},
+      {"pushbroom_perpendicular", WorldMotion::kGeneric, {"rotation_twofold"}, true},
+      {"pushbroom", WorldMotion::kGeneric, {}, true},
+  };
+  for (const Case& c : cases) {
+    WorldOptions o = Options(c.family, 1);
+    o.motion = c.motion;
+    const CalibrationResult r = MakeTruthResult(Generate(o));
+    EXPECT_EQ(r.unobservable, c.unobservable) << c.family;
+    EXPECT_EQ(r.translation_scale_observable, c.scale_observable) << c.family;
+  }
+  WorldOptions o = Options("pushbroom_perpendicular", 1);
+  const CalibrationResult r = MakeTruthResult(Generate(o));
+  ASSERT_TRUE(r.xslit.has_value());
+  EXPECT_EQ(r.xslit->w1, 0.0);
+  EXPECT_EQ(r.xslit->y1, 0.0);
+}
+
+TEST_F(WorldTruthTest, SameOptionsSameBytesAnotherSeedOtherBytes) {
+  WorldOptions o = Options("rig", 21);
+  o.noise_rad = 1e-3;
+  o.outlier_ratio = 0.15;
+  o.planar_scene = true;
+  o.random_local_frames = true;
+  const WorldFilePaths a = Write(Generate(o), "a");
+  const WorldFilePaths b = Write(Generate(o), "b");
+  o.seed = 22;
+  const WorldFilePaths c = Write(Generate(o), "c");
+  const std::string rays_a = ReadAll(a.rays), truth_a = ReadAll(a.truth);
+  ASSERT_FALSE(rays_a.empty());
+  EXPECT_EQ(rays_a, ReadAll(b.rays));
+  EXPECT_EQ(truth_a, ReadAll(b.truth));
+  EXPECT_NE(rays_a, ReadAll(c.rays));
+  EXPECT_NE(truth_a, ReadAll(c.truth));
+}
+
+TEST_F(WorldTruthTest, CommandLineNamesEveryParameter) {
+  WorldOptions o = Options("stereo_bar", 77);
+  o.noise_rad = 1.0 / 800.0;
+  o.max_view_angle_deg = 45.0;
+  const SyntheticWorld w = Generate(o);
+  EXPECT_EQ(WorldCommandLine(w.options),
+            "ncsfm_datagen --family=stereo_bar --motion=generic --num_correspondences=200 --noise_rad=0.00125 "
+            "--outlier_ratio=0 --min_rotation_deg=0 --max_rotation_deg=30 --min_translation=0.5 --max_translation=1.5 "
+            "--min_depth=4 --max_depth=9 --planar=false --random_local_frames=false --num_cameras=2 "
+            "--max_view_angle_deg=45 --seed=77");
+  EXPECT_THAT(WorldCommandLine(Options("pinhole", 1)), HasSubstr("--focal_px=800"));
+  EXPECT_THAT(WorldCommandLine(Options("xslit", 1)), ::testing::Not(HasSubstr("--num_cameras")));
+}
+
+TEST_F(WorldTruthTest, PinholeMatchesAreThePixelsOfTheRays) {
+  WorldOptions o = Options("pinhole", 5);
+  o.noise_rad = 1.0 / 800.0;
+  o.outlier_ratio = 0.1;
+  o.focal_px = 600.0;
+  const SyntheticWorld w = Generate(o);
+  const WorldFilePaths paths = Write(w, "pin", /*matches=*/true);
+  ASSERT_EQ(paths.matches, Path("pin.matches"));
+  PixelMatches m;
+  std::string error;
+  ASSERT_TRUE(ReadMatchFile(paths.matches, &m, &error)) << error;
+  ASSERT_EQ(m.size(), w.rays1.size());
+  EXPECT_THAT(m.metadata[1], Pair("focal_px", "600"));
+  constexpr double kPixelTol = 1e-12;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const Eigen::Vector3d d1 = Eigen::Vector3d(m.pixels1[i].x() / 600.0, m.pixels1[i].y() / 600.0, 1.0).normalized();
+    const Eigen::Vector3d d2 = Eigen::Vector3d(m.pixels2[i].x() / 600.0, m.pixels2[i].y() / 600.0, 1.0).normalized();
+    EXPECT_LT((d1 - w.rays1[i].direction).norm(), kPixelTol) << i;
+    EXPECT_LT((d2 - w.rays2[i].direction).norm(), kPixelTol) << i;
+  }
+}
+
+TEST_F(WorldTruthTest, WritingFailuresAreReported) {
+  const SyntheticWorld rig = Generate(Options("rig", 1));
+  WorldFilePaths paths;
+  std::string error;
+  EXPECT_FALSE(WriteWorldFiles(rig, Path("rig"), /*write_matches=*/true, &paths, &error));
+  EXPECT_THAT(error, HasSubstr("no pixel matches"));
+  EXPECT_TRUE(ListDirEmpty());
+  EXPECT_FALSE(WriteWorldFiles(rig, Path("missing/dir/rig"), false, &paths, &error));
+  EXPECT_THAT(error, HasSubstr("missing/dir/rig.rays"));
+  EXPECT_TRUE(paths.rays.empty());
+  EXPECT_FALSE(WriteWorldFiles(SyntheticWorld(), Path("empty"), false, &paths, &error));
+  EXPECT_THAT(error, HasSubstr("empty world"));
+  WorldOptions local = Options("pinhole", 1);
+  local.random_local_frames = true;  // pixels would not match the rays' frame
+  EXPECT_FALSE(WriteWorldFiles(Generate(local), Path("pin"), true, &paths, &error));
+}
+
+}  // namespace
+}  // namespace ncsfm
