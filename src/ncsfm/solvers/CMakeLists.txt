@@ -4,6 +4,9 @@ ncsfm_add_library(NAME ncsfm_solvers
     essential_noncentral_17pt.cc
     essential_axial_16pt.cc
     essential_axial_infinite_11pt.cc
+    # X-slit cameras (two finite slits; finite + infinite slit).
+    essential_xslit_13pt.cc
+    essential_xslit_infinite_10pt.cc
     # Central cameras (finite and infinite centre).
     essential_central_8pt.cc
     essential_central_infinite_4pt.cc
