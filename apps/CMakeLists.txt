@@ -1,1 +1,4 @@
-
+add_executable(ncsfm_demo ncsfm_demo.cc)
+target_compile_options(ncsfm_demo PRIVATE -Wall -Wextra)
+target_link_libraries(ncsfm_demo PRIVATE ncsfm_twoview ncsfm_testing gflags)
+install(TARGETS ncsfm_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@ ncsfm_add_internal_library(NAME ncsfm_bench_runner
     markdown_report.cc
     method.cc
     method_registry.cc
+    ncsfm_methods.cc
     opengv_adapter.cc
     opengv_methods.cc
     plots.cc
@@ -21,7 +22,7 @@ ncsfm_add_internal_library(NAME ncsfm_bench_runner
     svg_plot.cc
     sweep.cc
     timed_call.cc
-  PUBLIC_LINK_LIBS ncsfm_testing ncsfm_classify ncsfm_geometry opengv Threads::Threads)
+  PUBLIC_LINK_LIBS ncsfm_twoview ncsfm_testing ncsfm_classify ncsfm_geometry opengv Threads::Threads)
 target_include_directories(ncsfm_bench_runner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 
 add_executable(ncsfm_bench main.cc)

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "bench/runner/ncsfm_methods.h"
 #include "bench/runner/opengv_methods.h"
 
 namespace ncsfm {
@@ -9,6 +10,7 @@ namespace bench {
 
 std::vector<std::shared_ptr<const Method>> AllMethods() {
   std::vector<std::shared_ptr<const Method>> methods;
+  AppendNcsfmMethods(&methods);
   AppendOpenGVMethods(&methods);
   return methods;
 }

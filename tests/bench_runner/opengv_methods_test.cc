@@ -119,7 +119,9 @@ TEST(OpenGVMethods, RecoverThePoseOnNoiselessData) {
                                                          {"opengv_ge", {1e-2, 1e-3}},
                                                          {"opengv_ransac_ge", {1e-2, 1e-3}},
                                                          {"opengv_ransac_ge_nl", {1e-2, 1e-3}}};
-  ASSERT_EQ(AllMethodNames().size(), rig.size());
+  size_t num_opengv = 0;
+  for (const std::string& name : AllMethodNames()) num_opengv += name.rfind("opengv_", 0) == 0;
+  ASSERT_EQ(num_opengv, rig.size());
   for (const auto& [family, expectations] : {std::make_pair(Family::kRig, rig), std::make_pair(Family::kStereoBar, stereo_bar)}) {
     Trial trial = MakeTestTrial(family, 60, 0.0, 0.0, 21);
     // Noiseless data: a tight threshold, so that RANSAC keeps only accurate models.

@@ -33,10 +33,7 @@ struct LineEstimator {
     models->assign(1, Model(n.x(), n.y(), n.dot(mean)));
     return 1;
   }
-  void Residuals(const Model& m, std::vector<double>* r) const {
-    r->resize(points.size());
-    for (size_t i = 0; i < points.size(); ++i) (*r)[i] = std::abs(m.head<2>().dot(points[i]) - m.z());
-  }
+  double Residual(const Model& m, int i) const { return std::abs(m.head<2>().dot(points[i]) - m.z()); }
 };
 
 LineEstimator MakeData(double outlier_ratio, int n, uint64_t seed, std::vector<char>* is_outlier) {

@@ -1,6 +1,8 @@
 ncsfm_add_library(NAME ncsfm_pose
   SRCS
+    angular_error.cc
     cheirality.cc
+    linear_relative_pose.cc
     # Non-central family (n, af, ai): pose from the linear essential matrices.
     pose_from_noncentral_essential.cc
     pose_from_axial_essential.cc

@@ -1,3 +1,3 @@
 ncsfm_add_library(NAME ncsfm_ransac
-  SRCS sampler.cc
-  PUBLIC_LINK_LIBS ncsfm_util)
+  SRCS sampler.cc relative_pose_estimator.cc
+  PUBLIC_LINK_LIBS ncsfm_pose ncsfm_util)

@@ -22,7 +22,7 @@ namespace ncsfm {
 //   size_t NumData() const;
 //   int EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
 //   int EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
-//   void Residuals(const Model& model, std::vector<double>* residuals) const;   // one per datum
+//   double Residual(const Model& model, int i) const;                           // datum i's residual
 //   bool IsSampleDegenerate(const std::vector<int>& sample) const;              // cheap pre-check
 // Residuals are in the units of RansacOptions::max_error (for relative pose: radians).
 struct RansacOptions {
@@ -100,18 +100,19 @@ class LoMsac {
     UniformSampler sampler(n, options_.random_seed);
     std::vector<int> sample;
     std::vector<Model> models;
-    std::vector<double> residuals;
     double best_score = std::numeric_limits<double>::infinity();
     int best_inliers = 0;
     Model best_model{};
     int required = options_.max_iterations;
     const double threshold_sq = options_.max_error * options_.max_error;
 
-    auto score_model = [&](const Model& model, int* inliers) {
-      estimator_.Residuals(model, &residuals);
+    // MSAC cost, abandoned (returning +inf) as soon as it exceeds `bound`: most hypotheses are bad and
+    // are rejected after a few data.
+    auto score_model = [&](const Model& model, double bound, int* inliers) {
       double cost = 0.0;
       int count = 0;
-      for (double r : residuals) {
+      for (int i = 0; i < n; ++i) {
+        const double r = estimator_.Residual(model, i);
         const double r2 = std::isfinite(r) ? r * r : threshold_sq;
         if (r2 < threshold_sq) {
           cost += r2;
@@ -119,21 +120,22 @@ class LoMsac {
         } else {
           cost += threshold_sq;
         }
+        if (cost > bound) return std::numeric_limits<double>::infinity();
       }
       *inliers = count;
       return cost;
     };
     auto inlier_indices = [&](const Model& model) {
-      estimator_.Residuals(model, &residuals);
       std::vector<int> idx;
       for (int i = 0; i < n; ++i) {
-        if (std::isfinite(residuals[i]) && residuals[i] * residuals[i] < threshold_sq) idx.push_back(i);
+        const double r = estimator_.Residual(model, i);
+        if (std::isfinite(r) && r * r < threshold_sq) idx.push_back(i);
       }
       return idx;
     };
     auto consider = [&](const Model& model) {
       int inliers = 0;
-      const double cost = score_model(model, &inliers);
+      const double cost = score_model(model, best_score, &inliers);
       if (cost < best_score) {
         best_score = cost;
         best_inliers = inliers;

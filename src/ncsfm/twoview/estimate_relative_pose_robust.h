@@ -1,0 +1,54 @@
+#ifndef NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_ROBUST_H_
+#define NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_ROBUST_H_
+
+#include <string>
+#include <vector>
+
+#include "ncsfm/ransac/ransac.h"
+#include "ncsfm/twoview/estimate_relative_pose.h"
+
+namespace ncsfm {
+
+// Robust two-view generalised relative pose: EstimateRelativePose's class detection and canonical
+// frames, then LO-MSAC over the class's linear solver (ransac/relative_pose_estimator.h) with angular
+// residuals measured from each ray's origin, then a least-squares linear estimate on the inliers.
+// Classification runs on each view's rays alone, so mismatched correspondences do not affect it
+// (every ray of a view is a true ray of that camera).
+//
+// Pose convention: cam2_from_cam1, X2 = R X1 + t, in the caller's local frames.
+//
+// Limits (measured in tests/twoview): samples have the class's minimal LINEAR size (17 for
+// non-central ... 4 for orthographic), so high outlier ratios are only practical for the small
+// classes: at 50% outliers a 17-ray sample is clean once in 130,000 draws. max_iterations bounds the
+// time; the report says how many samples were drawn.
+struct RobustRelativePoseOptions {
+  RelativePoseOptions two_view;
+  RansacOptions ransac;
+  RobustRelativePoseOptions();  // sets ransac.max_error to kDefaultMaxAngularErrorRad
+  // 0.25 deg: 3.5 px at f = 800 px, i.e. about 3 sigma at 1 px noise per axis.
+  static constexpr double kDefaultMaxAngularErrorRad = 0.25 * 3.14159265358979323846 / 180.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RobustRelativePoseReport {
+  // Class, frames, the essential matrix of the final fit on the inliers, candidates (best first).
+  // two_view.residuals is left empty: angular_errors_rad below covers every correspondence.
+  RelativePoseReport two_view;
+  std::vector<char> inlier_mask;   // 1 = inlier, per correspondence
+  int num_inliers = 0;
+  int num_trials = 0;
+  int num_local_optimizations = 0;
+  // Per correspondence, under the best candidate: the RANSAC residual (angular error from each ray's
+  // origin, radians; for orthographic cameras the unsigned angular gap, see RelativePoseEstimator).
+  std::vector<double> angular_errors_rad;
+
+  const Status& status() const { return two_view.status; }
+};
+
+Status EstimateRelativePoseRobust(const RobustRelativePoseOptions& options, const std::vector<Ray>& rays1,
+                                  const std::vector<Ray>& rays2, RobustRelativePoseReport* report);
+
+}  // namespace ncsfm
+
+#endif  // NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_ROBUST_H_
