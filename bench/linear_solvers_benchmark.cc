@@ -5,8 +5,8 @@
 //
 //   ncsfm_bench_linear_solvers --benchmark_min_time=0.2
 //
-// The *_Svd / *_Normal variants force the null-space path at N to locate the switch-over
-// (LinearEssentialOptions::min_correspondences_for_normal_equations).
+// The *_Qr / *_Normal variants force the null-space path (QR of the design matrix, or accumulated normal
+// equations) at N to locate the switch-over (LinearEssentialOptions::min_correspondences_for_normal_equations).
 #include <cstdint>
 #include <vector>
 
@@ -75,7 +75,7 @@ CameraClass ClassOf(Solver solver) {
   return CameraClass::kNonCentral;
 }
 
-// path: 0 = default switch-over, 1 = force SVD, 2 = force normal equations. with_pose: add pose/.
+// path: 0 = default switch-over, 1 = force the design-matrix (QR) path, 2 = force normal equations. with_pose: add pose/.
 void RunOurs(benchmark::State& state, Solver solver, int path, bool with_pose) {
   const CameraClass camera_class = ClassOf(solver);
   const int n = static_cast<int>(state.range(0));
@@ -103,15 +103,15 @@ void RunOurs(benchmark::State& state, Solver solver, int path, bool with_pose) {
 
 void BM_Noncentral17pt(benchmark::State& s) { RunOurs(s, &EssentialNoncentral17pt, 0, false); }
 void BM_Noncentral17ptWithPose(benchmark::State& s) { RunOurs(s, &EssentialNoncentral17pt, 0, true); }
-void BM_Noncentral17pt_Svd(benchmark::State& s) { RunOurs(s, &EssentialNoncentral17pt, 1, false); }
+void BM_Noncentral17pt_Qr(benchmark::State& s) { RunOurs(s, &EssentialNoncentral17pt, 1, false); }
 void BM_Noncentral17pt_Normal(benchmark::State& s) { RunOurs(s, &EssentialNoncentral17pt, 2, false); }
 void BM_Axial16pt(benchmark::State& s) { RunOurs(s, &EssentialAxial16pt, 0, false); }
 void BM_Axial16ptWithPose(benchmark::State& s) { RunOurs(s, &EssentialAxial16pt, 0, true); }
-void BM_Axial16pt_Svd(benchmark::State& s) { RunOurs(s, &EssentialAxial16pt, 1, false); }
+void BM_Axial16pt_Qr(benchmark::State& s) { RunOurs(s, &EssentialAxial16pt, 1, false); }
 void BM_Axial16pt_Normal(benchmark::State& s) { RunOurs(s, &EssentialAxial16pt, 2, false); }
 void BM_AxialInfinite11pt(benchmark::State& s) { RunOurs(s, &EssentialAxialInfinite11pt, 0, false); }
 void BM_AxialInfinite11ptWithPose(benchmark::State& s) { RunOurs(s, &EssentialAxialInfinite11pt, 0, true); }
-void BM_AxialInfinite11pt_Svd(benchmark::State& s) { RunOurs(s, &EssentialAxialInfinite11pt, 1, false); }
+void BM_AxialInfinite11pt_Qr(benchmark::State& s) { RunOurs(s, &EssentialAxialInfinite11pt, 1, false); }
 void BM_AxialInfinite11pt_Normal(benchmark::State& s) { RunOurs(s, &EssentialAxialInfinite11pt, 2, false); }
 
 // OpenGV on the non-central (4-camera rig) data of the same seeds. The adapter is built inside the loop
@@ -149,12 +149,12 @@ BENCHMARK(BM_Axial16ptWithPose)->Arg(16)->Arg(100)->Arg(1000)->Unit(benchmark::k
 BENCHMARK(BM_AxialInfinite11pt)->Arg(11)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AxialInfinite11ptWithPose)->Arg(11)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 // Switch-over study.
-BENCHMARK(BM_Noncentral17pt_Svd)->Arg(17)->Arg(24)->Arg(36)->Arg(54)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Noncentral17pt_Normal)->Arg(17)->Arg(24)->Arg(36)->Arg(54)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Axial16pt_Svd)->Arg(16)->Arg(24)->Arg(36)->Arg(54)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Axial16pt_Normal)->Arg(16)->Arg(24)->Arg(36)->Arg(54)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AxialInfinite11pt_Svd)->Arg(11)->Arg(16)->Arg(24)->Arg(36)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AxialInfinite11pt_Normal)->Arg(11)->Arg(16)->Arg(24)->Arg(36)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Noncentral17pt_Qr)->Arg(17)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Noncentral17pt_Normal)->Arg(17)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Axial16pt_Qr)->Arg(16)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Axial16pt_Normal)->Arg(16)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AxialInfinite11pt_Qr)->Arg(11)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AxialInfinite11pt_Normal)->Arg(11)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ncsfm

@@ -20,11 +20,14 @@ struct LinearEssentialOptions {
   // Move and scale the two views' frames before building the linear system (each solver's header says
   // how); the returned matrix is always for the caller's frames. Off: rays are only normalised (|a| = 1).
   bool condition_data = true;
-  // From this many correspondences on, the normal matrix A^T A is accumulated row by row and
-  // eigen-decomposed (cost O(N u^2) + O(u^3), memory O(u^2)); below it the N x u design matrix is
-  // decomposed by SVD (full accuracy, cost O(N u^2) with a larger constant). The default comes from
-  // bench/linear_solvers_benchmark.cc and the accuracy study in tests/solvers: see the .cc.
-  int min_correspondences_for_normal_equations = 100;
+  // Below this many correspondences the null space comes from a Householder QR of the N x u design
+  // matrix (the accuracy of an SVD: errors ~eps sigma_max / sigma_2); from it on, from the normal matrix
+  // A^T A, accumulated in blocks (memory O(u^2), errors ~eps (sigma_max / sigma_2)^2). Measured
+  // (tests/solvers, bench/): at the minimal count sigma_2 / sigma_max goes down to ~1e-5 and the normal
+  // equations give rotation errors up to 1.3e-6 deg on exact data (QR: 5e-11 deg); from 2x the minimal
+  // count on both give < 1e-9 deg. QR costs 2 N u^2 against N u^2: at N = 64 it is ~25% slower, at
+  // N = 100 ~40%. So QR up to 63 correspondences (RANSAC samples, small sets), normal equations above.
+  int min_correspondences_for_normal_equations = 64;
   // A normalised singular value (divided by the largest one) below the tolerance of the path used
   // counts as zero. The SVD path resolves singular values down to ~1e-15; squaring A in the normal
   // equations puts the floor at ~sqrt(eps) = 1.5e-8 (measured up to 6e-8 on exactly degenerate data).

@@ -1,0 +1,7 @@
+# Non-central family (n, af, ai) linear solvers.
+ncsfm_add_test(NAME null_space SRCS null_space_test.cc LINK_LIBS ncsfm_solvers)
+ncsfm_add_test(NAME essential_noncentral_17pt SRCS essential_noncentral_17pt_test.cc
+               LINK_LIBS ncsfm_pose ncsfm_testing opengv)
+ncsfm_add_test(NAME essential_axial_16pt SRCS essential_axial_16pt_test.cc LINK_LIBS ncsfm_pose ncsfm_testing opengv)
+ncsfm_add_test(NAME essential_axial_infinite_11pt SRCS essential_axial_infinite_11pt_test.cc
+               LINK_LIBS ncsfm_pose ncsfm_testing opengv)
