@@ -106,9 +106,12 @@ struct Outcome {
   int best_index = -1;
 };
 
-// The class's solver, then its pose extraction.
-inline Outcome Solve(CameraClass c, const Problem& p, const LinearEssentialOptions& options = {}) {
+// The class's solver, then its pose extraction (and, with refine, RefineCandidatesOnAlgebraicError).
+inline Outcome Solve(CameraClass c, const Problem& p, const LinearEssentialOptions& solver_options = {},
+                     bool refine = false) {
   Outcome o;
+  LinearEssentialOptions options = solver_options;
+  options.compute_normal_matrix = options.compute_normal_matrix || refine;
   if (c == CameraClass::kNonCentral) {
     o.num_solutions = EssentialNoncentral17pt(p.lines1, p.lines2, options, &o.solutions, &o.diagnostics);
     if (o.num_solutions > 0) PoseFromNoncentralEssential(o.solutions[0], &o.candidates);
@@ -118,6 +121,9 @@ inline Outcome Solve(CameraClass c, const Problem& p, const LinearEssentialOptio
   } else {
     o.num_solutions = EssentialAxialInfinite11pt(p.lines1, p.lines2, options, &o.solutions, &o.diagnostics);
     if (o.num_solutions > 0) PoseFromAxialInfiniteEssential(o.solutions[0], &o.candidates);
+  }
+  if (refine && o.num_solutions > 0) {
+    RefineCandidatesOnAlgebraicError(o.solutions[0], o.diagnostics.normal_matrix, &o.candidates);
   }
   for (size_t i = 0; i < o.candidates.size(); ++i) {
     const PoseError e = Error(o.candidates[i].cam2_from_cam1, p.truth);

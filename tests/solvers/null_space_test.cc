@@ -1,7 +1,6 @@
 #include "ncsfm/solvers/null_space.h"
 
 #include <cmath>
-#include <limits>
 
 #include <Eigen/QR>
 #include <gtest/gtest.h>
@@ -49,7 +48,8 @@ TEST(NullSpace, NormalEquationAndSvdPathsAgree) {
     EXPECT_EQ(normal.num_rows(), rows);
     EXPECT_EQ(normal.num_unknowns(), u);
     EXPECT_LT((normal.Matrix() - a.transpose() * a).norm(), 1e-13);
-    const HomogeneousSolution from_normal = SolveHomogeneous(normal);
+    // The normal equations resolve singular values only down to ~sqrt(eps): tolerance 1e-6 there.
+    const HomogeneousSolution from_normal = SolveHomogeneous(normal, 1e-6);
     const HomogeneousSolution from_svd = SolveHomogeneousFromDesign(a);
     EXPECT_LT(VectorDistance(from_normal.null_vector, v.col(u - 1)), 1e-11);
     EXPECT_LT(VectorDistance(from_svd.null_vector, v.col(u - 1)), 1e-13);
@@ -101,7 +101,9 @@ TEST(NullSpace, FewerRowsThanUnknownsArePadded) {
   EXPECT_EQ(s.nullity, 3);
   EXPECT_EQ(s.singular_values.size(), u);
   EXPECT_LT((a * s.null_vector).norm(), 1e-12);
-  EXPECT_EQ(s.gap(), std::numeric_limits<double>::infinity());  // singular_values(0) == 0 exactly
+  EXPECT_LT(s.singular_values(2), 1e-14);
+  EXPECT_GT(s.singular_values(3), 1e-3);
+  EXPECT_LT(s.gap(), 10.0);  // the 3-D null space: no gap between its first two values
 }
 
 TEST(NullSpace, ToleranceIsRelativeToTheLargestSingularValue) {

@@ -24,6 +24,20 @@ namespace ncsfm {
 // Returns the number of candidates: 0 if the matrix is not 6x6, not finite, or its R block is singular.
 int PoseFromNoncentralEssential(const ReducedEssential& essential, std::vector<RelativePoseCandidate>* candidates);
 
+// Refines every candidate (in place) on the ALGEBRAIC error of the linear system it came from: minimises
+// theta(R, t)^T M theta(R, t) / |theta(R, t)|^2 over (R, t) by Gauss-Newton (rotation updated as
+// exp([w]x) R), where M = LinearEssentialDiagnostics::normal_matrix (LinearEssentialOptions::
+// compute_normal_matrix) and theta(R, t) is the class's unknown vector (non-central, axial-finite or
+// axial-infinite, from essential.camera_class). This is the constrained least-squares solution of the same
+// linear system, i.e. of sum_i (L2i^T E(R, t) L1i)^2: it uses the E and R blocks together, with the
+// data's own weighting, instead of reading R from the R blocks alone (MATH.md §4), and costs O(u^2) per
+// iteration, independent of N. Candidates with an unobservable component (special poses) are left as
+// they are (the cost is flat along that component). algebraic_residual is recomputed against
+// essential.unknowns and the list re-sorted. Returns the number of candidates refined (0 if M does not
+// match the class).
+int RefineCandidatesOnAlgebraicError(const ReducedEssential& essential, const Eigen::MatrixXd& normal_matrix,
+                                     std::vector<RelativePoseCandidate>* candidates);
+
 namespace internal {
 // ||theta_hat - mu theta|| / ||theta_hat|| at the best mu (theta_hat . theta / |theta|^2); 1 if theta = 0.
 double AlgebraicResidual(const Eigen::VectorXd& theta_hat, const Eigen::VectorXd& theta);

@@ -23,9 +23,9 @@ namespace ncsfm {
 // sign fixed so that the largest-magnitude entry is positive. R and the full metric t are observable
 // (MATH.md §5) except at the special pose below; t needs R12 or R13 != 0 (MATH.md §4 ai).
 //
-// Conditioning: lines scaled to |a| = 1; each view's frame moved to the centroid m_i of its rays'
-// points closest to its origin (any translation keeps a1 = 0), then both scaled by the common s that
-// makes the RMS line distance from the new origins 1. Mapped back exactly: E_ai = (A2^T E_cond A1 / s)
+// Conditioning: lines scaled to |a| = 1; each view's frame moved to the point m_i closest to all its
+// rays (least squares; any translation keeps a1 = 0), then both scaled by the common s that makes the
+// RMS line distance from the new origins 1. Mapped back exactly: E_ai = (A2^T E_cond A1 / s)
 // restricted to rows/cols 2:6, A_i = [[I, 0], [s [m_i]x, s I]].
 //
 // SPECIAL POSE (MATH.md §5): the same infinite axis in both views (R e1 = ±e1, which includes pure

@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <glog/logging.h>
@@ -76,9 +77,11 @@ bool NormalizeLines(const std::vector<PluckerLine>& rays, LineMatrix* lines, std
   return true;
 }
 
-// Centroid of the points of the lines closest to the origin (|a| = 1: p0 = b x a), or, along z only,
-// the weighted mean height at which lines meeting the z axis meet it: b = a x (0,0,z) gives
-// z = (a2 b1 - a1 b2) / (a1^2 + a2^2); weights a1^2 + a2^2 (lines parallel to z carry none).
+// The point m closest to all lines in the least-squares sense, sum_i |(I - a_i a_i^T)(m - p0_i)|^2 -> min
+// (|a| = 1, p0 = b x a the line's point closest to the origin): (sum I - a a^T) m = sum p0. It moves with
+// the frame (translation-equivariant); a tiny ridge keeps it defined for parallel rays. Along z only (the
+// axial-finite canonical form), the weighted mean height at which lines meeting the z axis meet it:
+// b = a x (0,0,z) gives z = (a2 b1 - a1 b2) / (a1^2 + a2^2), weights a1^2 + a2^2.
 Eigen::Vector3d ConditioningShift(const LineMatrix& l, bool along_z_only) {
   const double n = static_cast<double>(l.rows());
   if (l.rows() == 0) return Eigen::Vector3d::Zero();
@@ -87,9 +90,17 @@ Eigen::Vector3d ConditioningShift(const LineMatrix& l, bool along_z_only) {
     const double den = l.col(0).squaredNorm() + l.col(1).squaredNorm();
     return Eigen::Vector3d(0.0, 0.0, den > 1e-12 * n ? num / den : 0.0);
   }
-  return Eigen::Vector3d(l.col(4).dot(l.col(2)) - l.col(5).dot(l.col(1)),
-                         l.col(5).dot(l.col(0)) - l.col(3).dot(l.col(2)),
-                         l.col(3).dot(l.col(1)) - l.col(4).dot(l.col(0))) / n;
+  const Eigen::Vector3d sum_p0(l.col(4).dot(l.col(2)) - l.col(5).dot(l.col(1)),
+                               l.col(5).dot(l.col(0)) - l.col(3).dot(l.col(2)),
+                               l.col(3).dot(l.col(1)) - l.col(4).dot(l.col(0)));
+  Eigen::Matrix3d s = n * Eigen::Matrix3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j <= i; ++j) s(i, j) -= l.col(i).dot(l.col(j));
+  }
+  s = s.selfadjointView<Eigen::Lower>();
+  s.diagonal().array() += 1e-9 * n;
+  const Eigen::Vector3d m = s.ldlt().solve(sum_p0);
+  return m.allFinite() ? m : Eigen::Vector3d(sum_p0 / n);
 }
 
 // b <- s (b + m x a).
@@ -158,16 +169,19 @@ void FixSign(Eigen::VectorXd* theta) {
 //   * sigma_1 and its vector by inverse iteration x <- (F^T F)^-1 x (two triangular solves per step;
 //     it converges like (sigma_1 / sigma_2)^2 per step, in 2-10 steps here);
 //   * sigma_2 by inverse iteration on A^T A + sigma_max^2 x1 x1^T (x1 deflated to the top of the spectrum);
-//   * sigma_max by power iteration (normalisation; within a fraction of a percent of it).
+//   * sigma_max by power iteration (normalisation; measured within 1% of it).
 // sigma_2 comes from the squared system on both paths, so it is resolved only down to ~1e-8: if it is
 // below the normal-equations nullity tolerance (a degenerate or special-pose system, or merely an
 // ill-conditioned one) or an iteration does not converge, the caller falls back to the full
 // decomposition, which decides the nullity with the path's own tolerance and reports every value.
 constexpr int kMaxInverseIterations = 60;
-// sigma_2 needs only its value: a few steps put the Rayleigh quotient within the cluster around it.
-constexpr int kSigma2Iterations = 5;
+// sigma_2 needs only its value, whose error is quadratic in the vector's: stop when the vector moves
+// by less than 1e-5 (value to ~1e-10), or after 30 steps (then the Rayleigh quotient still lies within
+// the cluster of nearly equal values around sigma_2).
+constexpr int kSigma2Iterations = 30;
+constexpr double kSigma2Tolerance = 1e-5;
 constexpr double kInverseIterationTolerance = 1e-14;
-constexpr int kPowerIterations = 12;
+constexpr int kPowerIterations = 20;
 
 using MatrixU = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 18, 18>;
 using VectorU = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 18, 1>;
@@ -190,9 +204,9 @@ void SolveNormalWithFactor(const MatrixU& f, VectorU* y) {
   }
 }
 
-// x <- normalised (F^T F)^-1 x until it stops moving (at most max_iterations steps). Returns whether it
+// x <- normalised (F^T F)^-1 x until it moves by less than tolerance (at most max_iterations steps). Returns whether it
 // converged; x is left at the last iterate either way. false also if it blows up.
-bool InverseIterate(const MatrixU& f, int max_iterations, VectorU* x) {
+bool InverseIterate(const MatrixU& f, int max_iterations, double tolerance, VectorU* x) {
   for (int it = 0; it < max_iterations; ++it) {
     VectorU y = *x;
     SolveNormalWithFactor(f, &y);
@@ -202,7 +216,7 @@ bool InverseIterate(const MatrixU& f, int max_iterations, VectorU* x) {
     if (y.dot(*x) < 0.0) y = -y;
     const double change = (y - *x).norm();
     *x = y;
-    if (change < kInverseIterationTolerance) return true;
+    if (change < tolerance) return true;
   }
   return false;
 }
@@ -210,7 +224,12 @@ bool InverseIterate(const MatrixU& f, int max_iterations, VectorU* x) {
 // Largest eigenvalue of the symmetric positive semi-definite m (full storage; power iteration,
 // Rayleigh quotient).
 double LargestEigenvalue(const MatrixU& m) {
-  VectorU x = VectorU::Constant(m.rows(), 1.0 / std::sqrt(static_cast<double>(m.rows())));
+  // Start from the column with the largest diagonal entry: m e_j is rich in the top eigenvectors.
+  Eigen::Index j = 0;
+  m.diagonal().maxCoeff(&j);
+  VectorU x = m.col(j);
+  if (!(x.norm() > 0.0)) return 0.0;
+  x.normalize();
   double lambda = 0.0;
   for (int it = 0; it < kPowerIterations; ++it) {
     const VectorU y = m * x;
@@ -247,7 +266,7 @@ bool FastNullSpace(const MatrixU& ata, const MatrixU& f, bool sigma1_from_factor
     x2(k) = (k % 2 == 0 ? 1.0 : -1.0) * (1.0 + 0.05 * k);
   }
   x1.normalize();
-  if (!InverseIterate(f, kMaxInverseIterations, &x1)) return false;
+  if (!InverseIterate(f, kMaxInverseIterations, kInverseIterationTolerance, &x1)) return false;
   const double lambda1 = sigma1_from_factor ? (f.triangularView<Eigen::Upper>() * x1).squaredNorm()
                                             : std::max(0.0, x1.dot(ata * x1));
   MatrixU deflated = ata;
@@ -258,7 +277,7 @@ bool FastNullSpace(const MatrixU& ata, const MatrixU& f, bool sigma1_from_factor
   x2.normalize();
   // sigma_2 only needs a value: the Rayleigh quotient is accurate once the iteration has converged, and
   // lies between the clustered eigenvalues when it has not; an unconverged sigma_2 is still usable.
-  if (!InverseIterate(f2, kSigma2Iterations, &x2) && !x2.allFinite()) return false;
+  if (!InverseIterate(f2, kSigma2Iterations, kSigma2Tolerance, &x2) && !x2.allFinite()) return false;
   const double lambda2 = std::max(0.0, x2.dot(deflated * x2));
   const double sigma_max = std::sqrt(lambda_max);
   sol->null_vector = x1;
@@ -403,12 +422,21 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
   if (options.condition_data) {
     d.conditioning_shift1 = ConditioningShift(lines1, spec.shift_along_z_only);
     d.conditioning_shift2 = ConditioningShift(lines2, spec.shift_along_z_only);
+    // Length scale of the input, to tell a genuinely small spread from cancellation.
+    const double reference = std::sqrt((lines1.rightCols<3>().squaredNorm() + lines2.rightCols<3>().squaredNorm()) /
+                                       (2.0 * n)) +
+                             d.conditioning_shift1.norm() + d.conditioning_shift2.norm();
     ShiftAndScale(d.conditioning_shift1, 1.0, &lines1);
     ShiftAndScale(d.conditioning_shift2, 1.0, &lines2);
     const double sum_sq = lines1.rightCols<3>().squaredNorm() + lines2.rightCols<3>().squaredNorm();
     const double rms = std::sqrt(sum_sq / (2.0 * n));
-    // All lines through the new origins (central data) leave nothing to balance.
-    if (rms > 1e-12 && std::isfinite(1.0 / rms)) scale = 1.0 / rms;
+    // Lines (nearly) through the new origins (central data): what is left of b is round-off, which must
+    // not be blown up to unit size; scale by the input's own length then.
+    if (rms > 1e-8 * reference && std::isfinite(1.0 / rms)) {
+      scale = 1.0 / rms;
+    } else if (reference > 0.0 && std::isfinite(1.0 / reference)) {
+      scale = 1.0 / reference;
+    }
     lines1.rightCols<3>() *= scale;
     lines2.rightCols<3>() *= scale;
   }
@@ -438,6 +466,7 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
   HomogeneousSolution sol;
   Eigen::MatrixXd design;
   std::optional<NormalEquations> normal;  // only built for the fallback / special-pose basis
+  Eigen::MatrixXd normal_cond;            // A^T A, if options.compute_normal_matrix
   bool fast_ok = false;
   if (d.used_normal_equations) {
     // Lower triangle of A^T A, entry by entry as dot products of design columns (contiguous, vectorised;
@@ -449,6 +478,7 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
         for (int j = 0; j <= i; ++j) ata(i, j) += design.col(i).dot(design.col(j));
       }
     }
+    if (options.compute_normal_matrix) normal_cond = ata.selfadjointView<Eigen::Lower>();
     if (!options.full_spectrum) {
       fast_ok = FastNullSpaceFromNormal(ata, options.normal_equations_nullity_tolerance, &sol);
     }
@@ -462,6 +492,7 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
     }
   } else {
     FillDesign(spec, lines1, lines2, 0, n, &design);
+    if (options.compute_normal_matrix) normal_cond = design.transpose() * design;
     if (!options.full_spectrum) {
       fast_ok = FastNullSpaceFromDesign(design, options.svd_nullity_tolerance,
                                         options.normal_equations_nullity_tolerance, &sol);
@@ -533,6 +564,17 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
   }
   theta /= norm;
   FixSign(&theta);
+  if (options.compute_normal_matrix) {
+    // theta_cond = V theta (E_cond = s A2^-T E_n A1^-1), so the algebraic cost theta_cond^T (A^T A) theta_cond
+    // is theta^T V^T (A^T A) V theta.
+    const Matrix6d a1_inv = a1.inverse(), a2_inv = a2.inverse();
+    Eigen::MatrixXd v(u, u);
+    for (int k = 0; k < u; ++k) {
+      v.col(k) = ExtractUnknowns(spec, scale * a2_inv.transpose() * EmbedUnknowns(spec, Eigen::VectorXd::Unit(u, k)) *
+                                           a1_inv);
+    }
+    d.normal_matrix = v.transpose() * normal_cond * v;
+  }
 
   ReducedEssential out;
   out.camera_class = spec.camera_class;

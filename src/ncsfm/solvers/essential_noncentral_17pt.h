@@ -43,6 +43,9 @@ struct LinearEssentialOptions {
   // full SVD / eigen-decomposition of null_space.h only when the null space may be 2-D or larger. Set
   // this to always run the full decomposition (diagnostics->singular_values then has every value).
   bool full_spectrum = false;
+  // Also return the normal matrix of the linear system in the caller's frames
+  // (LinearEssentialDiagnostics::normal_matrix), for RefineCandidatesOnAlgebraicError. Costs ~u^3.
+  bool compute_normal_matrix = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -75,6 +78,10 @@ struct LinearEssentialDiagnostics {
   // member whose unobservable components are zero instead of failing.
   enum class SpecialPose { kNone, kCoincidentAxes, kSameInfiniteAxis };
   SpecialPose special_pose = SpecialPose::kNone;
+  // If options.compute_normal_matrix: the u x u matrix M (caller's frames, the solver's theta order) with
+  // theta^T M theta = sum over correspondences of (L2^T E(theta) L1)^2 for the |a| = 1 normalised rays,
+  // up to a positive factor. Empty otherwise.
+  Eigen::MatrixXd normal_matrix;
   // Conditioning that was applied (view i: L -> (a, s (b + m_i x a)) with |a| = 1, i.e. the frame
   // X -> s (X - m_i)).
   Eigen::Vector3d conditioning_shift1 = Eigen::Vector3d::Zero();
@@ -93,9 +100,9 @@ struct LinearEssentialDiagnostics {
 // recovers scale and sign (PoseFromNoncentralEssential).
 //
 // Conditioning (condition_data): every line is scaled to |a| = 1, each view's frame is moved to the
-// centroid m_i of the points of its rays closest to its origin and both are scaled by the common s
-// that makes the RMS distance of the lines from the new origins 1: L -> (a, s (b + m_i x a)), a line
-// map A_i. The result is mapped back exactly: E_n = A2^T E_cond A1 / s (the block structure is kept).
+// point m_i closest to all its rays (least squares; e.g. the rig's centre) and both are scaled by the
+// common s that makes the RMS distance of the lines from the new origins 1: L -> (a, s (b + m_i x a)), a
+// line map A_i. The result is mapped back exactly: E_n = A2^T E_cond A1 / s (the block structure is kept).
 //
 // DEGENERACIES (0 solutions, status kDegenerate, diagnostics->nullity = measured nullity): data of any
 // special class: axial (nullity 2, finite axis; 7, infinite axis), x-slit (5; 8 with an infinite slit),
