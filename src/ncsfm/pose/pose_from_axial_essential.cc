@@ -110,15 +110,19 @@ int PoseFromAxialEssential(const ReducedEssential& essential, const AxialPoseOpt
     if (!(std::abs(lambda) > 0.0)) continue;
     Eigen::Vector3d t = Unskew(-(e.topLeftCorner<3, 3>() / lambda) * r.transpose());
     RelativePoseCandidate cand;
-    const bool axis_fixed = std::abs(r(0, 2)) <= tol && std::abs(r(1, 2)) <= tol && std::abs(r(2, 0)) <= tol &&
-                            std::abs(r(2, 1)) <= tol;
-    if (null_space_2d && axis_fixed && t.head<2>().norm() <= tol * std::max(1.0, t.norm())) {
-      cand.unobservable = kTranslationAlongAxis;
-      t.z() = 0.0;
-    }
     cand.cam2_from_cam1 = Rigid3d(r, t);
     cand.algebraic_residual = internal::AlgebraicResidual(theta_hat, EssentialAxialUnknowns(cand.cam2_from_cam1));
-    if (!std::isfinite(cand.algebraic_residual) || !t.allFinite()) continue;
+    const bool axis_fixed = std::abs(r(0, 2)) <= tol && std::abs(r(1, 2)) <= tol && std::abs(r(2, 0)) <= tol &&
+                            std::abs(r(2, 1)) <= tol;
+    // Flag only a candidate that fits: the wrong sign can also land on a rotation about the axis.
+    if (null_space_2d && axis_fixed && t.head<2>().norm() <= tol * std::max(1.0, t.norm()) &&
+        cand.algebraic_residual <= tol) {
+      cand.unobservable = kTranslationAlongAxis;
+      cand.cam2_from_cam1.translation.z() = 0.0;
+      cand.algebraic_residual =
+          internal::AlgebraicResidual(theta_hat, EssentialAxialUnknowns(cand.cam2_from_cam1));
+    }
+    if (!std::isfinite(cand.algebraic_residual) || !cand.cam2_from_cam1.translation.allFinite()) continue;
     candidates->push_back(cand);
   }
   SortByResidual(candidates);
@@ -165,19 +169,22 @@ int PoseFromAxialInfiniteEssential(const ReducedEssential& essential, const Axia
          -r(1, 2), r(0, 2), 0.0;
     Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
     svd.setThreshold(tol);  // minimum-norm solution when the system loses rank
-    Eigen::Vector3d t = svd.solve(e_block / lambda);
+    const Eigen::Vector3d t = svd.solve(e_block / lambda);
     RelativePoseCandidate cand;
-    const bool axis_fixed = std::abs(r(0, 1)) <= tol && std::abs(r(0, 2)) <= tol && std::abs(r(1, 0)) <= tol &&
-                            std::abs(r(2, 0)) <= tol;
-    if (null_space_2d && axis_fixed) {
-      cand.unobservable = kRotationAboutInfiniteAxis | kTranslationTransverse;
-      t.y() = 0.0;
-      t.z() = 0.0;
-    }
     cand.cam2_from_cam1 = Rigid3d(r, t);
     cand.algebraic_residual =
         internal::AlgebraicResidual(theta_hat, EssentialAxialInfiniteUnknowns(cand.cam2_from_cam1));
-    if (!std::isfinite(cand.algebraic_residual) || !t.allFinite()) continue;
+    const bool axis_fixed = std::abs(r(0, 1)) <= tol && std::abs(r(0, 2)) <= tol && std::abs(r(1, 0)) <= tol &&
+                            std::abs(r(2, 0)) <= tol;
+    // Flag only a candidate that fits: the wrong sign can also land on R e1 = ±e1.
+    if (null_space_2d && axis_fixed && cand.algebraic_residual <= tol) {
+      cand.unobservable = kRotationAboutInfiniteAxis | kTranslationTransverse;
+      cand.cam2_from_cam1.translation.y() = 0.0;
+      cand.cam2_from_cam1.translation.z() = 0.0;
+      cand.algebraic_residual =
+          internal::AlgebraicResidual(theta_hat, EssentialAxialInfiniteUnknowns(cand.cam2_from_cam1));
+    }
+    if (!std::isfinite(cand.algebraic_residual) || !cand.cam2_from_cam1.translation.allFinite()) continue;
     candidates->push_back(cand);
   }
   SortByResidual(candidates);

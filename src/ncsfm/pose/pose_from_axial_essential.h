@@ -33,10 +33,15 @@ struct AxialPoseOptions {
 //   from (c1 x c2)_3, then R = projSO3 alternated with restoring the known entries; lambda refitted to
 //   the R entries; t = unskew(-(E_hat(1:3, 1:3) / lambda) R^T).
 // Both signs are returned (2 candidates), sorted by algebraic_residual = ||theta_hat - mu theta(R, t)|| /
-// ||theta_hat|| at the best mu. The wrong sign usually fits badly, but not when R e3 ~ ±e3 (R13 = R23 =
-// 0): then both are exact (R and Rz(pi) R up to the flip) and cheirality (pose/cheirality.h) must choose.
+// ||theta_hat|| at the best mu. When R e3 = ±e3 (R13 = R23 = 0) the R blocks cannot tell the signs apart
+// (the other sign's entries are those of Rz(pi) R); the E block still does unless it vanishes (t = 0),
+// where both candidates are exact and cheirality (pose/cheirality.h) must choose.
 // SPECIAL POSE: coincident axes (R e3 = ±e3 and t1 = t2 = 0, recognised by EssentialAxial16pt): the
-// shift along the axis is unobservable; such candidates carry kTranslationAlongAxis and t3 = 0.
+// shift along the axis is unobservable; such candidates carry kTranslationAlongAxis and t3 = 0. Flagged
+// when next_singular_value <= options.special_pose_singular_value (the solver's null space was 2-D) and
+// the candidate fits (algebraic_residual <= special_pose_tolerance) and lies in the family. Noisy data
+// near such a pose are NOT flagged: the shift along the axis is then merely ill-determined (a small
+// next/null singular value ratio shows it).
 // Returns the number of candidates (0 for a matrix that is not 5x5 and finite, or bad options).
 int PoseFromAxialEssential(const ReducedEssential& essential, std::vector<RelativePoseCandidate>* candidates);
 int PoseFromAxialEssential(const ReducedEssential& essential, const AxialPoseOptions& options,
@@ -52,7 +57,7 @@ int PoseFromAxialEssential(const ReducedEssential& essential, const AxialPoseOpt
 // SPECIAL POSE: the same infinite axis (R e1 = ±e1, recognised by EssentialAxialInfinite11pt): only t1 is
 // observable. Candidates carry kRotationAboutInfiniteAxis | kTranslationTransverse, t2 = t3 = 0, and the
 // rotation angle about e1 is 0 modulo the sign branch: R in {I, Rx(pi)} (R e1 = e1) or
-// {Rz(pi), Ry(pi)} (R e1 = -e1), one per sign.
+// {Rz(pi), Ry(pi)} (R e1 = -e1), one per sign. Flagged under the same conditions as for af.
 int PoseFromAxialInfiniteEssential(const ReducedEssential& essential,
                                    std::vector<RelativePoseCandidate>* candidates);
 int PoseFromAxialInfiniteEssential(const ReducedEssential& essential, const AxialPoseOptions& options,
