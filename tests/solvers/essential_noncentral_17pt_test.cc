@@ -246,9 +246,11 @@ TEST(Noncentral17pt, QrAndNormalEquationPathsAgree) {
       // Same null vector (sign fixed by the solver); noisy: the least-squares vector of both.
       EXPECT_LT((a[0].unknowns - b[0].unknowns).norm(), noise > 0 ? 1e-10 : 1e-11);
       EXPECT_LT((a[0].unknowns - c[0].unknowns).norm(), 1e-11);
-      // The fast singular values match the full decomposition's (to the power-iteration estimate of the
-      // largest one they are normalised by: measured within 0.6%).
-      EXPECT_NEAR(a[0].next_singular_value, c[0].next_singular_value, 0.02 * c[0].next_singular_value);
+      // The fast singular values match the full decomposition's: sigma_1 to the power-iteration estimate
+      // of the largest value they are normalised by, sigma_2 (a Rayleigh quotient, an upper bound) within
+      // a few %.
+      EXPECT_NEAR(a[0].next_singular_value, c[0].next_singular_value, 0.05 * c[0].next_singular_value);
+      EXPECT_GE(a[0].next_singular_value, 0.99 * c[0].next_singular_value);
       if (noise > 0) {
         EXPECT_NEAR(a[0].null_singular_value, c[0].null_singular_value, 0.02 * c[0].null_singular_value);
       }

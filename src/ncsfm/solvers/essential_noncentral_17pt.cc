@@ -60,7 +60,10 @@ bool NormalizeLines(const std::vector<PluckerLine>& rays, LineMatrix* lines, std
     double* row = lines->data() + i;  // column-major: entry (i, j) at i + j n
     row[0] = a.x(), row[n] = a.y(), row[2 * n] = a.z(), row[3 * n] = b.x(), row[4 * n] = b.y(), row[5 * n] = b.z();
   }
-  const Eigen::ArrayXd inv_norms = lines->leftCols<3>().rowwise().norm().array().inverse();
+  const Eigen::ArrayXd inv_norms =
+      (lines->col(0).array().square() + lines->col(1).array().square() + lines->col(2).array().square())
+          .sqrt()
+          .inverse();
   if (!lines->allFinite() || !inv_norms.allFinite()) {
     for (int i = 0; i < n; ++i) {
       if (!lines->row(i).allFinite()) {
@@ -112,22 +115,44 @@ void ShiftAndScale(const Eigen::Vector3d& m, double s, LineMatrix* l) {
 }
 
 // Normalised singular values (ascending) of the N x K matrix of the reduced lines, from its K x K Gram
-// matrix (floor ~sqrt(eps), well below ray_space_tolerance).
+// matrix (floor ~sqrt(eps), well below ray_space_tolerance). Fast path for the common full-rank case:
+// a Cholesky factor, the smallest eigenvalue by inverse iteration and the largest by power iteration;
+// only when the smallest normalised value comes out below 100 x `tolerance` are all K computed (so that
+// the rank is counted exactly). On the fast path the result holds just that smallest value.
 template <int K>
-Eigen::VectorXd RaySpaceSingularValuesFixed(const LinearEssentialSpec& spec, const LineMatrix& l) {
-  Eigen::Matrix<double, K, K> gram = Eigen::Matrix<double, K, K>::Zero();
+Eigen::VectorXd RaySpaceSingularValuesFixed(const LinearEssentialSpec& spec, const LineMatrix& l, double tolerance) {
+  using MatrixK = Eigen::Matrix<double, K, K>;
+  using VectorK = Eigen::Matrix<double, K, 1>;
+  MatrixK gram;
   for (int i = 0; i < K; ++i) {
-    for (int j = 0; j <= i; ++j) gram(i, j) = l.col(spec.reduced_indices[i]).dot(l.col(spec.reduced_indices[j]));
+    for (int j = 0; j <= i; ++j) {
+      gram(i, j) = l.col(spec.reduced_indices[i]).dot(l.col(spec.reduced_indices[j]));
+      gram(j, i) = gram(i, j);
+    }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, K, K>> eig(gram, Eigen::EigenvaluesOnly);
-  const Eigen::Matrix<double, K, 1> ev = eig.eigenvalues().cwiseMax(0.0);
+  const Eigen::LLT<MatrixK> llt(gram);
+  if (llt.info() == Eigen::Success) {
+    VectorK small = VectorK::Constant(1.0), large = gram.diagonal();
+    for (int it = 0; it < 8; ++it) {
+      small = llt.solve(small).normalized();
+      large = (gram * large).normalized();
+    }
+    const double lambda_min = small.dot(gram * small), lambda_max = large.dot(gram * large);
+    if (lambda_max > 0.0 && lambda_min >= 0.0) {
+      const double sigma_min = std::sqrt(lambda_min / lambda_max);
+      if (sigma_min >= 100.0 * tolerance) return Eigen::VectorXd::Constant(1, sigma_min);
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<MatrixK> eig(gram, Eigen::EigenvaluesOnly);
+  const VectorK ev = eig.eigenvalues().cwiseMax(0.0);
   const double largest = ev(K - 1) > 0.0 ? ev(K - 1) : 1.0;
   return (ev / largest).cwiseSqrt();
 }
 
-Eigen::VectorXd RaySpaceSingularValues(const LinearEssentialSpec& spec, const LineMatrix& l) {
+Eigen::VectorXd RaySpaceSingularValues(const LinearEssentialSpec& spec, const LineMatrix& l, double tolerance) {
   CHECK(spec.reduced_size == 5 || spec.reduced_size == 6);
-  return spec.reduced_size == 6 ? RaySpaceSingularValuesFixed<6>(spec, l) : RaySpaceSingularValuesFixed<5>(spec, l);
+  return spec.reduced_size == 6 ? RaySpaceSingularValuesFixed<6>(spec, l, tolerance)
+                                : RaySpaceSingularValuesFixed<5>(spec, l, tolerance);
 }
 
 // Design rows first..first+count-1 (coefficient of each unknown in L2^T E_n L1), column by column.
@@ -168,20 +193,20 @@ void FixSign(Eigen::VectorXd* theta) {
 //     is then good to ~eps sigma_max / sigma_2), or the Cholesky factor of the normal matrix;
 //   * sigma_1 and its vector by inverse iteration x <- (F^T F)^-1 x (two triangular solves per step;
 //     it converges like (sigma_1 / sigma_2)^2 per step, in 2-10 steps here);
-//   * sigma_2 by inverse iteration on A^T A + sigma_max^2 x1 x1^T (x1 deflated to the top of the spectrum);
+//   * sigma_2 by 2-vector block inverse iteration (Rayleigh-Ritz) on A^T A + sigma_max^2 x1 x1^T (x1
+//     deflated to the top of the spectrum);
 //   * sigma_max by power iteration (normalisation; measured within 1% of it).
 // sigma_2 comes from the squared system on both paths, so it is resolved only down to ~1e-8: if it is
 // below the normal-equations nullity tolerance (a degenerate or special-pose system, or merely an
 // ill-conditioned one) or an iteration does not converge, the caller falls back to the full
 // decomposition, which decides the nullity with the path's own tolerance and reports every value.
 constexpr int kMaxInverseIterations = 60;
-// sigma_2 needs only its value, whose error is quadratic in the vector's: stop when the vector moves
-// by less than 1e-5 (value to ~1e-10), or after 30 steps (then the Rayleigh quotient still lies within
-// the cluster of nearly equal values around sigma_2).
-constexpr int kSigma2Iterations = 30;
-constexpr double kSigma2Tolerance = 1e-5;
+// sigma_2 needs only its value (a diagnostic, and the >= 1e-6 test): stop when the Ritz value changes by
+// less than 1e-4 relative, or after 12 steps.
+constexpr int kSigma2Iterations = 12;
+constexpr double kSigma2Tolerance = 1e-4;
 constexpr double kInverseIterationTolerance = 1e-14;
-constexpr int kPowerIterations = 20;
+constexpr int kPowerIterations = 10;
 
 using MatrixU = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 18, 18>;
 using VectorU = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 18, 1>;
@@ -197,10 +222,11 @@ void SolveNormalWithFactor(const MatrixU& f, VectorU* y) {
     for (int k = 0; k < i; ++k) sum -= col[k] * v[k];
     v[i] = sum / col[i];
   }
-  for (int i = u - 1; i >= 0; --i) {  // F x = z
-    double sum = v[i];
-    for (int k = i + 1; k < u; ++k) sum -= f(i, k) * v[k];
-    v[i] = sum / f(i, i);
+  for (int i = u - 1; i >= 0; --i) {  // F x = z, column by column (contiguous in column-major storage)
+    const double* col = f.data() + static_cast<ptrdiff_t>(i) * u;
+    v[i] /= col[i];
+    const double vi = v[i];
+    for (int k = 0; k < i; ++k) v[k] -= col[k] * vi;
   }
 }
 
@@ -273,12 +299,27 @@ bool FastNullSpace(const MatrixU& ata, const MatrixU& f, bool sigma1_from_factor
   deflated.noalias() += lambda_max * x1 * x1.transpose();
   MatrixU f2 = MatrixU::Zero(u, u);
   if (!UpperCholesky(deflated, 1e-13 * deflated.trace(), &f2)) return false;
-  x2 -= x2.dot(x1) * x1;
-  x2.normalize();
-  // sigma_2 only needs a value: the Rayleigh quotient is accurate once the iteration has converged, and
-  // lies between the clustered eigenvalues when it has not; an unconverged sigma_2 is still usable.
-  if (!InverseIterate(f2, kSigma2Iterations, kSigma2Tolerance, &x2) && !x2.allFinite()) return false;
-  const double lambda2 = std::max(0.0, x2.dot(deflated * x2));
+  // sigma_2 by block inverse iteration on the deflated matrix with two vectors and a Rayleigh-Ritz step:
+  // the smaller Ritz value converges like (lambda_2 / lambda_4)^2 per step even when lambda_2 and lambda_3
+  // nearly coincide (a single vector would stall between them).
+  VectorU x3(u);
+  for (int k = 0; k < u; ++k) x3(k) = std::cos(0.7 * k + 0.3);
+  double lambda2 = 0.0;
+  for (int it = 0; it < kSigma2Iterations; ++it) {
+    SolveNormalWithFactor(f2, &x2);
+    SolveNormalWithFactor(f2, &x3);
+    x2.normalize();
+    x3 -= x3.dot(x2) * x2;
+    const double n3 = x3.norm();
+    if (!x2.allFinite() || !(n3 > 0.0) || !std::isfinite(n3)) return false;
+    x3 /= n3;
+    const VectorU m2 = deflated * x2, m3 = deflated * x3;
+    const double a = x2.dot(m2), b = x2.dot(m3), c = x3.dot(m3);
+    const double smaller = 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b);  // 2x2 Ritz value
+    const bool converged = std::abs(smaller - lambda2) <= kSigma2Tolerance * std::abs(smaller);
+    lambda2 = std::max(0.0, smaller);
+    if (converged) break;
+  }
   const double sigma_max = std::sqrt(lambda_max);
   sol->null_vector = x1;
   sol->singular_values.resize(2);
@@ -453,12 +494,15 @@ int SolveLinearEssential(const LinearEssentialSpec& spec, const std::vector<Pluc
   }
 
   // Ray-space dimension of each view.
-  const Eigen::VectorXd rs1 = RaySpaceSingularValues(spec, lines1);
-  const Eigen::VectorXd rs2 = RaySpaceSingularValues(spec, lines2);
+  const Eigen::VectorXd rs1 = RaySpaceSingularValues(spec, lines1, options.ray_space_tolerance);
+  const Eigen::VectorXd rs2 = RaySpaceSingularValues(spec, lines2, options.ray_space_tolerance);
   d.ray_space_singular_value1 = rs1(0);
   d.ray_space_singular_value2 = rs2(0);
-  d.ray_space_rank1 = static_cast<int>((rs1.array() > options.ray_space_tolerance).count());
-  d.ray_space_rank2 = static_cast<int>((rs2.array() > options.ray_space_tolerance).count());
+  // A single value means the fast path found full rank.
+  d.ray_space_rank1 = rs1.size() == 1 ? spec.reduced_size
+                                      : static_cast<int>((rs1.array() > options.ray_space_tolerance).count());
+  d.ray_space_rank2 = rs2.size() == 1 ? spec.reduced_size
+                                      : static_cast<int>((rs2.array() > options.ray_space_tolerance).count());
 
   // The homogeneous system: the fast solve (triangular factor + inverse iteration), and the reference
   // decompositions of null_space.h when the fast one cannot vouch for a 1-D null space.
