@@ -20,11 +20,14 @@ struct LinearEssentialOptions {
   // Move and scale the two views' frames before building the linear system (each solver's header says
   // how); the returned matrix is always for the caller's frames. Off: rays are only normalised (|a| = 1).
   bool condition_data = true;
-  // From this many correspondences on, the normal matrix A^T A is accumulated row by row and
-  // eigen-decomposed (cost O(N u^2) + O(u^3), memory O(u^2)); below it the N x u design matrix is
-  // decomposed by SVD (full accuracy, cost O(N u^2) with a larger constant). The default comes from
-  // bench/linear_solvers_benchmark.cc and the accuracy study in tests/solvers: see the .cc.
-  int min_correspondences_for_normal_equations = 100;
+  // Below this many correspondences the null space comes from a Householder QR of the N x u design
+  // matrix (the accuracy of an SVD: errors ~eps sigma_max / sigma_2); from it on, from the normal matrix
+  // A^T A, accumulated in blocks (memory O(u^2), errors ~eps (sigma_max / sigma_2)^2). Measured
+  // (tests/solvers, bench/): at the minimal count sigma_2 / sigma_max goes down to ~1e-5 and the normal
+  // equations give rotation errors up to 1.3e-6 deg on exact data (QR: 5e-11 deg); from 2x the minimal
+  // count on both give < 1e-9 deg. QR costs 2 N u^2 against N u^2: at N = 64 it is ~25% slower, at
+  // N = 100 ~40%. So QR up to 63 correspondences (RANSAC samples, small sets), normal equations above.
+  int min_correspondences_for_normal_equations = 64;
   // A normalised singular value (divided by the largest one) below the tolerance of the path used
   // counts as zero. The SVD path resolves singular values down to ~1e-15; squaring A in the normal
   // equations puts the floor at ~sqrt(eps) = 1.5e-8 (measured up to 6e-8 on exactly degenerate data).
@@ -40,6 +43,9 @@ struct LinearEssentialOptions {
   // full SVD / eigen-decomposition of null_space.h only when the null space may be 2-D or larger. Set
   // this to always run the full decomposition (diagnostics->singular_values then has every value).
   bool full_spectrum = false;
+  // Also return the normal matrix of the linear system in the caller's frames
+  // (LinearEssentialDiagnostics::normal_matrix), for RefineCandidatesOnAlgebraicError. Costs ~u^3.
+  bool compute_normal_matrix = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -72,6 +78,10 @@ struct LinearEssentialDiagnostics {
   // member whose unobservable components are zero instead of failing.
   enum class SpecialPose { kNone, kCoincidentAxes, kSameInfiniteAxis };
   SpecialPose special_pose = SpecialPose::kNone;
+  // If options.compute_normal_matrix: the u x u matrix M (caller's frames, the solver's theta order) with
+  // theta^T M theta = sum over correspondences of (L2^T E(theta) L1)^2 for the |a| = 1 normalised rays,
+  // up to a positive factor. Empty otherwise.
+  Eigen::MatrixXd normal_matrix;
   // Conditioning that was applied (view i: L -> (a, s (b + m_i x a)) with |a| = 1, i.e. the frame
   // X -> s (X - m_i)).
   Eigen::Vector3d conditioning_shift1 = Eigen::Vector3d::Zero();
@@ -90,9 +100,9 @@ struct LinearEssentialDiagnostics {
 // recovers scale and sign (PoseFromNoncentralEssential).
 //
 // Conditioning (condition_data): every line is scaled to |a| = 1, each view's frame is moved to the
-// centroid m_i of the points of its rays closest to its origin and both are scaled by the common s
-// that makes the RMS distance of the lines from the new origins 1: L -> (a, s (b + m_i x a)), a line
-// map A_i. The result is mapped back exactly: E_n = A2^T E_cond A1 / s (the block structure is kept).
+// point m_i closest to all its rays (least squares; e.g. the rig's centre) and both are scaled by the
+// common s that makes the RMS distance of the lines from the new origins 1: L -> (a, s (b + m_i x a)), a
+// line map A_i. The result is mapped back exactly: E_n = A2^T E_cond A1 / s (the block structure is kept).
 //
 // DEGENERACIES (0 solutions, status kDegenerate, diagnostics->nullity = measured nullity): data of any
 // special class: axial (nullity 2, finite axis; 7, infinite axis), x-slit (5; 8 with an infinite slit),
