@@ -1,0 +1,66 @@
+#ifndef NCSFM_REFINE_POSE_COVARIANCE_H_
+#define NCSFM_REFINE_POSE_COVARIANCE_H_
+
+#include <Eigen/Core>
+#include <ceres/crs_matrix.h>
+
+#include "ncsfm/classify/camera_class.h"
+#include "ncsfm/geometry/rigid3.h"
+
+namespace ncsfm {
+
+// Covariance of a refined relative pose cam2_from_cam1 (X2 = R X1 + t), in the pose coordinates
+//   [omega (3, rad); dt (3)],   R_true = Exp([omega]x) R_est,  t_true = t_est + dt,
+// i.e. a LEFT rotation perturbation expressed in the view-2 frame, and the translation in view-2 units.
+// Directions the data do not determine (the scale for central-finite cameras; beta, t3 and t_par for
+// central-infinite ones, MATH.md §5; and any direction whose information is numerically zero) are NOT
+// inverted: the covariance is zero along them and they are listed in unobservable_directions.
+struct PoseCovariance {
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  // Rank of `covariance`: the number of observable pose degrees of freedom.
+  int num_observable = 0;
+  // 6 x (6 - num_observable), orthonormal columns spanning the null space of `covariance`.
+  Eigen::MatrixXd unobservable_directions;
+  // The noise level the covariance is scaled by (radians per tangent axis of each ray).
+  double sigma_rad = 0.0;
+};
+
+// Information matrix J^T J of the pose-tangent parameters with the point blocks eliminated (Schur complement,
+// i.e. the marginal information of the pose):
+//   S = sum_i A_i^T A_i - A_i^T B_i (B_i^T B_i)^+ B_i^T A_i,
+// where A_i (pose columns) and B_i (point i's 3 columns) are the rows of residual block i. The jacobian's
+// columns are [pose tangent (pose_size); point 0 (3); point 1 (3); ...] and its rows residual block after
+// residual block (residuals_per_block rows each), block i involving point i; num_points = 0 means a
+// pose-only problem (S = J^T J). (B_i^T B_i)^+ drops eigenvalues below 1e-12 of its largest (a point whose
+// position the data do not fix carries no information on the pose). The cost is linear in the number of blocks.
+// Returns false (and leaves *information untouched) if the layout does not match the matrix.
+bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
+                                    int num_points, Eigen::MatrixXd* information);
+
+// The pose motions two views of the class cannot observe (MATH.md §5), as orthonormal columns in the pose
+// coordinates above, at the pose cam2_from_cam1 (frames as the rays are given):
+//   central-finite: the scale, (0, b / |b|) with b = R c1 + t - c2 the baseline (c_i: centre of view i);
+//   central-infinite (d_i: the common ray direction of view i): beta, (n_perp, 0); t3, (0, d2); t_par, (0, n_par),
+//     with n_par = unit((I - d2 d2^T) R d1) and n_perp = d2 x n_par (beta changes R by a rotation about n_perp);
+//   other classes: none (6 x 0).
+// Each is an exact first-order null motion of the noiseless problem. (For cf and ci the data fix the other
+// components in every frame: MATH.md's t_perp, defined in canonical frames, is a function of alpha, gamma and
+// t . n_perp in any other.)
+Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid3d& cam2_from_cam1,
+                                           const Eigen::Vector3d& c1, const Eigen::Vector3d& c2,
+                                           const Eigen::Vector3d& d1, const Eigen::Vector3d& d2);
+
+// The covariance from the 6 x 6 pose information S (in the pose coordinates above, points eliminated) and the
+// unobservable motions U (6 x u, orthonormal, e.g. UnobservablePoseDirections):
+//   covariance = sigma^2 V (V^T S V)^+ V^T,  V an orthonormal basis of the complement of U,
+// i.e. the inverse of the information restricted to the observable directions, zero along U (where S is zero
+// for an exact symmetry such as the central scale, this is the Moore-Penrose pseudo-inverse of S). Eigenvalues
+// of V^T S V below min_reciprocal_condition_number times the largest are not inverted either: their
+// directions join unobservable_directions. Returns false if S is not finite or has no positive eigenvalue.
+bool PoseCovarianceFromInformation(const Eigen::Matrix<double, 6, 6>& information, const Eigen::MatrixXd& unobservable,
+                                   double sigma_rad, double min_reciprocal_condition_number,
+                                   PoseCovariance* covariance);
+
+}  // namespace ncsfm
+
+#endif  // NCSFM_REFINE_POSE_COVARIANCE_H_

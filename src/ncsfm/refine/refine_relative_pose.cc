@@ -1,0 +1,388 @@
+#include "ncsfm/refine/refine_relative_pose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <ceres/loss_function.h>
+#include <ceres/ordered_groups.h>
+#include <ceres/problem.h>
+#include <ceres/product_manifold.h>
+#include <ceres/solver.h>
+#include <ceres/sphere_manifold.h>
+#include <glog/logging.h>
+
+#include "ncsfm/geometry/skew.h"
+#include "ncsfm/geometry/triangulation.h"
+#include "ncsfm/pose/relative_pose_candidate.h"
+#include "ncsfm/refine/cost_functions.h"
+#include "ncsfm/refine/manifolds.h"
+
+namespace ncsfm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// |R^T R - I|_F above which an initial rotation is rejected.
+constexpr double kMaxRotationOrthonormalityError = 1e-6;
+// Central-infinite: largest angle (rad) of a ray from its view's mean direction.
+constexpr double kCentralInfiniteMaxSpreadRad = 1e-2;
+// Central-infinite: smallest beta = angle(R d1, d2) (rad) the orthographic manifold accepts.
+constexpr double kMinOrthographicBetaRad = 1e-6;
+
+double Seconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
+std::string Describe(const char* what, size_t index, const char* why) {
+  std::ostringstream s;
+  s << what << " " << index << " " << why;
+  return s.str();
+}
+
+Status ValidateRays(const std::vector<Ray>& rays, const char* view) {
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (!rays[i].origin.allFinite() || !rays[i].direction.allFinite()) {
+      return Status(StatusCode::kInvalidArgument, Describe(view, i, "has a non-finite origin or direction"));
+    }
+    if (!(rays[i].direction.squaredNorm() > 0.0)) {
+      return Status(StatusCode::kInvalidArgument, Describe(view, i, "has a zero direction"));
+    }
+  }
+  return Status::Ok();
+}
+
+// The common direction of parallel rays: the normalised mean of the unit directions. Fails if some ray
+// deviates from it by more than max_spread_rad (the rays are not those of an orthographic camera).
+bool CommonDirection(const std::vector<Ray>& rays, double max_spread_rad, Eigen::Vector3d* direction) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Ray& r : rays) sum += r.direction.normalized();
+  if (!(sum.norm() > 0.0)) return false;
+  const Eigen::Vector3d d = sum.normalized();
+  for (const Ray& r : rays) {
+    if (AngleBetweenVectors(d, r.direction) > max_spread_rad) return false;
+  }
+  *direction = d;
+  return true;
+}
+
+unsigned UnobservableFlags(CameraClass camera_class) {
+  switch (camera_class) {
+    case CameraClass::kCentralFinite: return kTranslationScale;
+    case CameraClass::kCentralInfinite: return kRotationAboutInfiniteAxis | kTranslationTransverse;
+    default: return kObservableAll;
+  }
+}
+
+bool IsSchurSolver(ceres::LinearSolverType type) {
+  return type == ceres::DENSE_SCHUR || type == ceres::SPARSE_SCHUR || type == ceres::ITERATIVE_SCHUR;
+}
+
+// Initial scene points in the view-1 frame, homogeneous with the scale of GoldStandardAngularError:
+// h = (X, L) / |(X, L)| (X = L x / w). Where the midpoint of ray 1 and ray 2 (moved into frame 1 by the initial
+// pose) lies in front of both rays, X is that midpoint. Otherwise (parallel rays, or a midpoint behind a ray,
+// as happens for rays of small parallax under a wrong pose or for outliers; the angle vector is singular at
+// pi and the cost descends very slowly from there) the point starts at infinity along the bisector of the two
+// directions, h = (unit(d1 + R^T d2), 0): both angles are then half the angle between the directions.
+// *scale receives L, the median distance of the midpoints from their ray-1 origins (1 if there are none).
+std::vector<Eigen::Vector4d> InitialPoints(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                                           const Rigid3d& cam2_from_cam1, double* scale) {
+  const Rigid3d cam1_from_cam2 = cam2_from_cam1.Inverse();
+  const size_t n = rays1.size();
+  std::vector<Eigen::Vector4d> points(n);
+  std::vector<Eigen::Vector3d> midpoints(n);
+  std::vector<char> ok(n, 0);
+  std::vector<double> depths;
+  for (size_t i = 0; i < n; ++i) {
+    TwoRayTriangulation tri;
+    if (TriangulateMidpoint(rays1[i], rays2[i].Transformed(cam1_from_cam2), &tri) && tri.point.allFinite() &&
+        tri.in_front()) {
+      midpoints[i] = tri.point;
+      ok[i] = 1;
+      depths.push_back((tri.point - rays1[i].origin).norm());
+    }
+  }
+  double l = 1.0;
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    if (depths[depths.size() / 2] > 0.0) l = depths[depths.size() / 2];
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (ok[i]) {
+      points[i] << midpoints[i], l;
+    } else {
+      const Eigen::Vector3d bisector =
+          rays1[i].direction.normalized() + cam1_from_cam2.rotation * rays2[i].direction.normalized();
+      const Eigen::Vector3d w = bisector.norm() > 1e-9 ? bisector.normalized() : rays1[i].direction.normalized();
+      points[i] << w, 0.0;
+    }
+    points[i].normalize();
+  }
+  *scale = l;
+  return points;
+}
+
+ceres::LossFunction* MakeLoss(const RefineOptions& options) {
+  switch (options.loss) {
+    case RobustLossType::kHuber: return new ceres::HuberLoss(options.loss_scale_rad);
+    case RobustLossType::kCauchy: return new ceres::CauchyLoss(options.loss_scale_rad);
+    case RobustLossType::kNone: break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+ceres::LinearSolverType DefaultGoldStandardLinearSolver() {
+  return ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                 ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
+             ? ceres::SPARSE_SCHUR
+             : ceres::DENSE_SCHUR;
+}
+
+bool RefineOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (mode != RefineMode::kGoldStandard && mode != RefineMode::kSampson) return fail("unknown mode");
+  if (loss != RobustLossType::kNone && loss != RobustLossType::kHuber && loss != RobustLossType::kCauchy) {
+    return fail("unknown robust loss");
+  }
+  if (loss != RobustLossType::kNone && !(loss_scale_rad > 0.0 && std::isfinite(loss_scale_rad))) {
+    return fail("loss_scale_rad must be positive and finite");
+  }
+  if (max_num_iterations < 0) return fail("max_num_iterations must be >= 0");
+  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0)) {
+    return fail("tolerances must be >= 0");
+  }
+  if (num_threads < 1) return fail("num_threads must be >= 1");
+  if ((linear_solver_type == ceres::SPARSE_SCHUR || linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) &&
+      DefaultGoldStandardLinearSolver() != ceres::SPARSE_SCHUR) {
+    return fail("the sparse linear solvers need a sparse linear algebra library, and this Ceres has none");
+  }
+  if (!(noise_sigma_rad >= 0.0) || !std::isfinite(noise_sigma_rad)) return fail("noise_sigma_rad must be >= 0");
+  if (!(min_reciprocal_condition_number > 0.0 && min_reciprocal_condition_number < 1.0)) {
+    return fail("min_reciprocal_condition_number must be in (0, 1)");
+  }
+  return true;
+}
+
+Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                          CameraClass camera_class, const Rigid3d& initial_cam2_from_cam1, RefineResult* result) {
+  CHECK(result != nullptr);
+  const Clock::time_point start = Clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "RefineOptions: " + error);
+  if (rays1.size() != rays2.size()) {
+    return Status(StatusCode::kInvalidArgument, "rays1 and rays2 have different sizes (" +
+                                                    std::to_string(rays1.size()) + " vs " +
+                                                    std::to_string(rays2.size()) + ")");
+  }
+  Status status = ValidateRays(rays1, "ray of view 1");
+  if (!status.ok()) return status;
+  status = ValidateRays(rays2, "ray of view 2");
+  if (!status.ok()) return status;
+  const Eigen::Matrix3d& r0 = initial_cam2_from_cam1.rotation;
+  const Eigen::Vector3d& t0 = initial_cam2_from_cam1.translation;
+  if (!r0.allFinite() || !t0.allFinite() ||
+      (r0.transpose() * r0 - Eigen::Matrix3d::Identity()).norm() > kMaxRotationOrthonormalityError ||
+      !(r0.determinant() > 0.0)) {
+    return Status(StatusCode::kInvalidArgument, "the initial pose is not finite or its rotation is not in SO(3)");
+  }
+  const int n = static_cast<int>(rays1.size());
+  const int k = PoseTangentSize(camera_class);
+  if (n < k) {
+    return Status(StatusCode::kUnderdetermined,
+                  std::to_string(n) + " correspondences for the " + std::to_string(k) + " pose degrees of freedom of a " +
+                      CameraClassName(camera_class) + " camera");
+  }
+  // Working frames. Central-finite: frames centred on each view's centre c_i (the least-squares intersection of
+  // its rays), X'_i = X_i - c_i, so that t' = R c1 + t - c2 is the baseline and SphereManifold<3> on t' fixes
+  // exactly the unobservable scale. (On t itself |t| = const is not the scale gauge when the centre is off the
+  // frame origin: it meets the family of equally good poses t = s b - R c1 + c2 twice.) Translating a frame moves
+  // origins and points together, so the angles, hence the costs, are unchanged. Other classes: c_i = 0.
+  Eigen::Vector3d c1 = Eigen::Vector3d::Zero(), c2 = Eigen::Vector3d::Zero();
+  if (camera_class == CameraClass::kCentralFinite) {
+    MultiRayTriangulation centre;
+    if (!TriangulateRays(rays1, &centre)) {
+      return Status(StatusCode::kDegenerate, "central-finite: the rays of view 1 do not define a centre");
+    }
+    c1 = centre.point;
+    if (!TriangulateRays(rays2, &centre)) {
+      return Status(StatusCode::kDegenerate, "central-finite: the rays of view 2 do not define a centre");
+    }
+    c2 = centre.point;
+  }
+  std::vector<Ray> work1 = rays1, work2 = rays2;
+  for (Ray& r : work1) r.origin -= c1;
+  for (Ray& r : work2) r.origin -= c2;
+  const Rigid3d work_initial(r0, r0 * c1 + t0 - c2);
+  if (camera_class == CameraClass::kCentralFinite && !(work_initial.translation.norm() > 0.0)) {
+    return Status(StatusCode::kInvalidArgument,
+                  "central-finite: the initial baseline R c1 + t - c2 is zero (its norm fixes the unobservable scale)");
+  }
+  Eigen::Vector3d d1 = Eigen::Vector3d::UnitZ(), d2 = Eigen::Vector3d::UnitZ();
+  if (camera_class == CameraClass::kCentralInfinite) {
+    if (!CommonDirection(rays1, kCentralInfiniteMaxSpreadRad, &d1) ||
+        !CommonDirection(rays2, kCentralInfiniteMaxSpreadRad, &d2)) {
+      return Status(StatusCode::kInvalidArgument, "central-infinite: the rays of a view are not parallel");
+    }
+    const double beta = AngleBetweenVectors(r0 * d1, d2);
+    if (beta < kMinOrthographicBetaRad || beta > M_PI - kMinOrthographicBetaRad) {
+      return Status(StatusCode::kDegenerate,
+                    "central-infinite: R d1 is parallel to d2 (beta = 0): the two views do not determine the pose");
+    }
+  }
+
+  RefineResult out;
+  out.unobservable = UnobservableFlags(camera_class);
+  const bool gold = options.mode == RefineMode::kGoldStandard;
+
+  // Pose block: (qx, qy, qz, qw, tx, ty, tz) of the working frames.
+  double pose[kPoseBlockSize];
+  {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(r0).normalized();
+    std::copy(q.coeffs().data(), q.coeffs().data() + 4, pose);
+    std::copy(work_initial.translation.data(), work_initial.translation.data() + 3, pose + 4);
+  }
+  std::vector<Eigen::Vector4d> points;
+  double point_scale = 1.0;
+  if (gold) points = InitialPoints(work1, work2, work_initial, &point_scale);
+
+  ceres::Problem problem;
+  problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, d1, d2).release());
+  ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+  residual_blocks.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    if (gold) {
+      residual_blocks.push_back(problem.AddResidualBlock(GoldStandardAngularError::Create(work1[i], work2[i], point_scale),
+                                                         loss, pose, points[i].data()));
+      problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
+    } else {
+      residual_blocks.push_back(
+          problem.AddResidualBlock(SampsonAngularError::Create(work1[i], work2[i]), loss, pose));
+    }
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.max_num_iterations = options.max_num_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.num_threads = options.num_threads;
+  solver_options.logging_type = ceres::SILENT;
+  if (gold) {
+    solver_options.linear_solver_type = options.linear_solver_type;
+    if (IsSchurSolver(options.linear_solver_type)) {
+      auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+      for (Eigen::Vector4d& h : points) ordering->AddElementToGroup(h.data(), 0);
+      ordering->AddElementToGroup(pose, 1);
+      solver_options.linear_solver_ordering = ordering;
+      if (options.linear_solver_type == ceres::ITERATIVE_SCHUR) solver_options.preconditioner_type = ceres::SCHUR_JACOBI;
+    }
+  } else {
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+  }
+  const Clock::time_point solve_start = Clock::now();
+  out.setup_time_s = Seconds(start, solve_start);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  const Clock::time_point solve_end = Clock::now();
+  out.solve_time_s = Seconds(solve_start, solve_end);
+  out.termination_type = ceres::TerminationTypeToString(summary.termination_type);
+  out.message = summary.message;
+  if (!summary.IsSolutionUsable()) {
+    return Status(StatusCode::kNoSolution, "Ceres: " + out.termination_type + ": " + summary.message);
+  }
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.num_iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
+  {
+    // Back from the working frames: t = t' - R c1 + c2, X1 = X'1 + c1.
+    const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
+    out.cam2_from_cam1 = Rigid3d(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * c1 + c2);
+  }
+  if (gold) {
+    // Internal X' = L x / w in the working frame -> (x, w / L) -> X = X' + c1: (x + (w / L) c1, w / L).
+    out.points1.reserve(n);
+    for (const Eigen::Vector4d& h : points) {
+      const double w = h(3) / point_scale;
+      out.points1.push_back(Eigen::Vector4d(h(0) + w * c1(0), h(1) + w * c1(1), h(2) + w * c1(2), w).normalized());
+    }
+  }
+
+  // Per-correspondence angular errors: the residual norms without the loss.
+  {
+    ceres::Problem::EvaluateOptions eval;
+    eval.residual_blocks = residual_blocks;
+    eval.apply_loss_function = false;
+    eval.num_threads = options.num_threads;
+    std::vector<double> residuals;
+    if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, nullptr)) {
+      return Status(StatusCode::kNoSolution, "the residuals cannot be evaluated at the refined pose");
+    }
+    const int per_block = gold ? 4 : 1;
+    out.angular_errors_rad.resize(n);
+    double sum_sq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + per_block * i, per_block);
+      out.angular_errors_rad[i] = r.norm();
+      sum_sq += r.squaredNorm();
+    }
+    out.rms_angular_error_deg = std::sqrt(sum_sq / n) * 180.0 / M_PI;
+  }
+
+  if (options.compute_covariance) {
+    const Clock::time_point cov_start = Clock::now();
+    const int redundancy = n - k;
+    double sigma = options.noise_sigma_rad;
+    if (sigma == 0.0 && redundancy > 0) sigma = std::sqrt(2.0 * summary.final_cost / redundancy);
+    if (!(sigma > 0.0)) {
+      out.covariance_message = redundancy > 0 ? "the final cost is zero: no noise level to scale the covariance"
+                                              : "no redundancy (N = k) to estimate the noise: set noise_sigma_rad";
+    } else {
+      // The information of the full 6-DOF pose, whatever the class: swap the pose manifold for the unconstrained
+      // one (tangent: half rotation vector on the left, then t), eliminate the points, and convert the
+      // columns to [omega; dt] of the original frames: omega = 2 delta, and t' = t + R c1 - c2 gives
+      // J_omega = J_delta / 2 - J_t' [R c1]x.
+      problem.SetManifold(pose, new ceres::ProductManifold<ceres::EigenQuaternionManifold,
+                                                            ceres::EuclideanManifold<3>>);
+      ceres::Problem::EvaluateOptions eval;
+      eval.residual_blocks = residual_blocks;
+      eval.parameter_blocks.push_back(pose);
+      for (Eigen::Vector4d& h : points) eval.parameter_blocks.push_back(h.data());
+      eval.apply_loss_function = true;
+      eval.num_threads = options.num_threads;
+      ceres::CRSMatrix jacobian;
+      Eigen::MatrixXd information;
+      if (!problem.Evaluate(eval, nullptr, nullptr, nullptr, &jacobian) ||
+          !SchurComplementPoseInformation(jacobian, 6, gold ? 4 : 1, gold ? n : 0, &information)) {
+        out.covariance_message = "the Jacobian could not be evaluated";
+      } else {
+        Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Identity();
+        m.topLeftCorner<3, 3>() *= 0.5;
+        m.bottomLeftCorner<3, 3>() = -Skew(out.cam2_from_cam1.rotation * c1);
+        const Eigen::Matrix<double, 6, 6> pose_information = m.transpose() * information * m;
+        const Eigen::MatrixXd unobservable =
+            UnobservablePoseDirections(camera_class, out.cam2_from_cam1, c1, c2, d1, d2);
+        if (PoseCovarianceFromInformation(pose_information, unobservable, sigma,
+                                          options.min_reciprocal_condition_number, &out.covariance)) {
+          out.has_covariance = true;
+        } else {
+          out.covariance_message = "the pose information matrix is zero or not finite";
+        }
+      }
+    }
+    out.covariance_time_s = Seconds(cov_start, Clock::now());
+  }
+  out.total_time_s = Seconds(start, Clock::now());
+  *result = std::move(out);
+  return Status::Ok();
+}
+
+}  // namespace ncsfm

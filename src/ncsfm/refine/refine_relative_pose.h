@@ -1,0 +1,119 @@
+#ifndef NCSFM_REFINE_REFINE_RELATIVE_POSE_H_
+#define NCSFM_REFINE_REFINE_RELATIVE_POSE_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/types.h>
+
+#include "ncsfm/classify/camera_class.h"
+#include "ncsfm/geometry/plucker_line.h"
+#include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/refine/pose_covariance.h"
+#include "ncsfm/util/status.h"
+
+namespace ncsfm {
+
+// Non-linear refinement of a two-view generalised relative pose (issue 5), with Ceres.
+//
+// Pose: cam2_from_cam1, X2 = R X1 + t; rays in the local frames of their views (shared/RAYFILE.md).
+//
+// Error model: each observed ray is its origin o plus a direction d perturbed by isotropic noise of sigma rad
+// per tangent axis; angles are measured from the ray's ORIGIN (where light reaches the camera).
+//   kGoldStandard: pose plus one scene point X_i per correspondence (homogeneous, so that points may go to
+//     infinity; initialised by midpoint triangulation with the initial pose), minimising sum_i rho(|r_i|^2), r_i = the 4 angle-vector residuals of
+//     GoldStandardAngularError (cost_functions.h): maximum likelihood under the model above. The point blocks
+//     are eliminated by the Schur complement, so an iteration costs O(N).
+//   kSampson: pose only, r_i = SampsonAngularError, the first-order approximation of the same angular
+//     distance. Faster (no points) and as accurate to first order in sigma.
+// Pose manifold per class (manifolds.h, MATH.md §5): all 6 pose DOF for axial, x-slit and non-central
+// cameras; central-finite: R and the direction of the baseline b = R c1 + t - c2 (c_i the centre of view i in
+// its frame, the least-squares intersection of its rays), |b| stays at its initial value (the scale is lost);
+// central-infinite: alpha, gamma and t_perp only; beta = angle(R d1, d2), t.d2 and t_par keep their initial
+// values (they are not observable, so they are fixed rather than estimated, and excluded from the covariance).
+enum class RefineMode { kGoldStandard, kSampson };
+// SPARSE_SCHUR if this Ceres has a sparse linear algebra library (SuiteSparse or Eigen), else DENSE_SCHUR.
+ceres::LinearSolverType DefaultGoldStandardLinearSolver();
+enum class RobustLossType { kNone, kHuber, kCauchy };
+
+struct RefineOptions {
+  RefineMode mode = RefineMode::kGoldStandard;
+  // Robust loss on each correspondence's squared angular error s = |r_i|^2 (so on sqrt(theta1^2 + theta2^2)
+  // in gold-standard mode, on |Sampson residual| in Sampson mode), with scale a = loss_scale_rad:
+  //   Huber: rho(s) = s for s <= a^2, 2 a sqrt(s) - a^2 beyond;  Cauchy: rho(s) = a^2 log(1 + s / a^2).
+  RobustLossType loss = RobustLossType::kNone;
+  double loss_scale_rad = 0.005;
+  int max_num_iterations = 100;
+  // Ceres' convergence tests: relative cost change, max-norm of the projected gradient, relative step size.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-14;
+  double parameter_tolerance = 1e-12;
+  int num_threads = 1;
+  // Gold standard only: the linear solver of each step. The Schur solvers (SPARSE_SCHUR, DENSE_SCHUR,
+  // ITERATIVE_SCHUR with the Schur-Jacobi preconditioner) eliminate the points, so a step costs O(N). Measured
+  // (thread CPU time, non-central, 1 px, N = 100 / 1000): 1.54 / 17.6 ms for SPARSE_SCHUR, 1.50 / 17.7 ms for
+  // DENSE_SCHUR, 1.53 / 18.1 ms for ITERATIVE_SCHUR: the reduced system is at most 6 x 6 and the time goes into
+  // evaluating the residuals. The default is SPARSE_SCHUR when Ceres has a sparse library: on data with
+  // outliers DENSE_SCHUR's dense Cholesky of the reduced system repeatedly failed (logged warnings, rejected
+  // steps) where SPARSE_SCHUR did not; DENSE_SCHUR otherwise. Sampson mode always uses DENSE_QR (N x k).
+  ceres::LinearSolverType linear_solver_type = DefaultGoldStandardLinearSolver();
+  bool compute_covariance = true;
+  // Noise level used to scale the covariance, radians per tangent axis of each ray. 0: estimated from the
+  // final cost, sigma^2 = 2 cost / (N - k), with N - k the redundancy (each correspondence brings one
+  // constraint beyond its point; k pose DOF). With a robust loss this uses the robustified cost: pass the
+  // known sigma when there are outliers.
+  double noise_sigma_rad = 0.0;
+  // Information eigenvalues below this times the largest are treated as unobservable (not inverted).
+  double min_reciprocal_condition_number = 1e-12;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RefineResult {
+  Rigid3d cam2_from_cam1;  // refined pose, X2 = R X1 + t
+  // Gold standard: the refined scene points in the view-1 frame, one per correspondence (empty for kSampson),
+  // homogeneous and of unit norm: h = (x, w), X = x / w; w = 0 for a point at infinity in direction x.
+  // The fitted rays point from each origin o towards x - w o (view 1), i.e. towards X when w > 0.
+  std::vector<Eigen::Vector4d> points1;
+  // Ceres' cost 0.5 sum_i rho(|r_i|^2), radians^2, before and after.
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  // Per correspondence i, e_i in radians: gold standard sqrt(theta1^2 + theta2^2) with theta_v the angle at
+  // the ray origin between observed ray v and the direction to the refined point (the norm of r_i, no loss);
+  // Sampson |r_i|. Under the noise model e_i^2 / sigma^2 is ~ chi^2(1), so the RMS is ~ sigma.
+  std::vector<double> angular_errors_rad;
+  double rms_angular_error_deg = 0.0;  // sqrt(mean_i e_i^2), degrees, over all correspondences
+  int num_iterations = 0;              // successful + unsuccessful Ceres steps
+  bool converged = false;              // Ceres reported CONVERGENCE
+  std::string termination_type;        // ceres::TerminationTypeToString
+  std::string message;                 // Ceres' summary message
+  unsigned unobservable = 0;           // UnobservableComponent flags of the class (pose/relative_pose_candidate.h)
+  // Covariance of the refined pose (pose_covariance.h: [omega left, in the view-2 frame; dt]); has_covariance
+  // is false if it was not requested or could not be computed (covariance_message says why).
+  bool has_covariance = false;
+  std::string covariance_message;
+  PoseCovariance covariance;
+  // Wall-clock times, seconds.
+  double setup_time_s = 0.0;       // validation, triangulation, problem construction
+  double solve_time_s = 0.0;       // ceres::Solve
+  double covariance_time_s = 0.0;  // Jacobian evaluation and Schur complement
+  double total_time_s = 0.0;
+};
+
+// Refines initial_cam2_from_cam1 (X2 = R X1 + t, local frames) on the correspondences rays1[i] <-> rays2[i].
+// Returns:
+//   kInvalidArgument: bad options; sizes differ; a ray with a non-finite value or a zero direction; an initial
+//     pose that is not finite or whose rotation is not orthonormal with det +1; central-finite with a zero
+//     initial baseline (|b| fixes the scale); central-infinite rays that are not parallel within a view (1e-2 rad);
+//   kUnderdetermined: fewer correspondences than the k pose DOF of the class (6, 5 or 3);
+//   kDegenerate: central-infinite with R d1 (anti)parallel to d2 (beta = 0: E = 0, MATH.md §5); central-finite
+//     rays of a view that do not define a centre (all parallel);
+//   kNoSolution: Ceres found no usable solution (e.g. a residual not evaluable at the start).
+// On failure *result is unspecified except for the message of the returned Status.
+Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                          CameraClass camera_class, const Rigid3d& initial_cam2_from_cam1, RefineResult* result);
+
+}  // namespace ncsfm
+
+#endif  // NCSFM_REFINE_REFINE_RELATIVE_POSE_H_

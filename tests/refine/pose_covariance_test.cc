@@ -1,0 +1,361 @@
+#include "ncsfm/refine/pose_covariance.h"
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <ceres/ceres.h>
+#include <ceres/product_manifold.h>
+#include <ceres/sphere_manifold.h>
+#include <gtest/gtest.h>
+
+#include "ncsfm/refine/cost_functions.h"
+#include "ncsfm/refine/manifolds.h"
+#include "ncsfm/refine/refine_relative_pose.h"
+#include "ncsfm/testing/synthetic_scene.h"
+#include "refine_test_utils.h"
+
+namespace ncsfm {
+namespace {
+
+using testing_refine::AddDirectionNoise;
+using testing_refine::AddOrthographicNoise;
+using testing_refine::kDegToRad;
+using testing_refine::kOnePixelRad;
+using testing_refine::PerturbPose;
+using testing_refine::PoseError;
+
+constexpr double kExactTol = 1e-9;
+
+// A random Jacobian with the layout of the gold-standard problem: block i has 4 rows touching the pose columns
+// and point i's 3 columns.
+ceres::CRSMatrix BlockJacobian(int pose_size, int num_points, Random* rng, Eigen::MatrixXd* dense) {
+  const int rows = 4 * num_points, cols = pose_size + 3 * num_points;
+  *dense = Eigen::MatrixXd::Zero(rows, cols);
+  for (int i = 0; i < num_points; ++i) {
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < pose_size; ++c) (*dense)(4 * i + r, c) = rng->Normal();
+      for (int c = 0; c < 3; ++c) (*dense)(4 * i + r, pose_size + 3 * i + c) = rng->Normal();
+    }
+  }
+  ceres::CRSMatrix crs;
+  crs.num_rows = rows;
+  crs.num_cols = cols;
+  crs.rows.push_back(0);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      if ((*dense)(r, c) != 0.0) {
+        crs.cols.push_back(c);
+        crs.values.push_back((*dense)(r, c));
+      }
+    }
+    crs.rows.push_back(static_cast<int>(crs.cols.size()));
+  }
+  return crs;
+}
+
+TEST(SchurComplementPoseInformation, IsTheInverseOfThePoseBlockOfTheFullInverse) {
+  Random rng(1);
+  for (int pose_size : {3, 5, 6}) {
+    Eigen::MatrixXd dense;
+    const ceres::CRSMatrix crs = BlockJacobian(pose_size, 15, &rng, &dense);
+    Eigen::MatrixXd information;
+    ASSERT_TRUE(SchurComplementPoseInformation(crs, pose_size, 4, 15, &information));
+    const Eigen::MatrixXd full_inverse = (dense.transpose() * dense).inverse();
+    const Eigen::MatrixXd expected = full_inverse.topLeftCorner(pose_size, pose_size).inverse();
+    EXPECT_LT((information - expected).norm(), kExactTol * expected.norm());
+    // Pose only: S = J^T J of the pose columns.
+    ceres::CRSMatrix sampson;
+    Eigen::MatrixXd j(20, pose_size);
+    for (int r = 0; r < 20; ++r) {
+      for (int c = 0; c < pose_size; ++c) j(r, c) = rng.Normal();
+    }
+    sampson.num_rows = 20;
+    sampson.num_cols = pose_size;
+    sampson.rows.push_back(0);
+    for (int r = 0; r < 20; ++r) {
+      for (int c = 0; c < pose_size; ++c) {
+        sampson.cols.push_back(c);
+        sampson.values.push_back(j(r, c));
+      }
+      sampson.rows.push_back(static_cast<int>(sampson.cols.size()));
+    }
+    ASSERT_TRUE(SchurComplementPoseInformation(sampson, pose_size, 1, 0, &information));
+    EXPECT_LT((information - j.transpose() * j).norm(), kExactTol * information.norm());
+    // Layouts that do not match are refused.
+    EXPECT_FALSE(SchurComplementPoseInformation(crs, pose_size, 4, 14, &information));
+    EXPECT_FALSE(SchurComplementPoseInformation(crs, pose_size, 3, 15, &information));
+  }
+}
+
+TEST(PoseCovarianceFromInformation, InvertsOnlyTheObservableDirections) {
+  Random rng(2);
+  Eigen::Matrix<double, 6, 6> a;
+  for (int i = 0; i < 36; ++i) a(i) = rng.Normal();
+  const Eigen::Matrix<double, 6, 6> full = a.transpose() * a + Eigen::Matrix<double, 6, 6>::Identity();
+  PoseCovariance cov;
+  // Nothing unobservable: sigma^2 S^-1.
+  ASSERT_TRUE(PoseCovarianceFromInformation(full, Eigen::MatrixXd::Zero(6, 0), 2.0, 1e-12, &cov));
+  EXPECT_EQ(cov.num_observable, 6);
+  EXPECT_EQ(cov.unobservable_directions.cols(), 0);
+  EXPECT_LT((cov.covariance - 4.0 * full.inverse()).norm(), kExactTol * cov.covariance.norm());
+  // An exact null direction n of S (as the central scale): the Moore-Penrose pseudo-inverse, zero along n.
+  Eigen::Matrix<double, 6, 1> n;
+  for (int i = 0; i < 6; ++i) n(i) = rng.Normal();
+  n.normalize();
+  const Eigen::Matrix<double, 6, 6> p = Eigen::Matrix<double, 6, 6>::Identity() - n * n.transpose();
+  const Eigen::Matrix<double, 6, 6> singular = p * full * p;
+  ASSERT_TRUE(PoseCovarianceFromInformation(singular, n, 1.0, 1e-12, &cov));
+  EXPECT_EQ(cov.num_observable, 5);
+  EXPECT_LT((cov.covariance * n).norm(), kExactTol);
+  EXPECT_LT((cov.covariance - singular.completeOrthogonalDecomposition().pseudoInverse()).norm(),
+            kExactTol * cov.covariance.norm());
+  EXPECT_NEAR(std::abs(cov.unobservable_directions.col(0).dot(n)), 1.0, kExactTol);
+  // A null direction that is not declared is found by the eigenvalue threshold and reported too.
+  ASSERT_TRUE(PoseCovarianceFromInformation(singular, Eigen::MatrixXd::Zero(6, 0), 1.0, 1e-10, &cov));
+  EXPECT_EQ(cov.num_observable, 5);
+  ASSERT_EQ(cov.unobservable_directions.cols(), 1);
+  EXPECT_NEAR(std::abs(cov.unobservable_directions.col(0).dot(n)), 1.0, 1e-6);
+  // Bad input.
+  EXPECT_FALSE(PoseCovarianceFromInformation(full, Eigen::MatrixXd::Zero(6, 0), 0.0, 1e-12, &cov));
+  EXPECT_FALSE(PoseCovarianceFromInformation(Eigen::Matrix<double, 6, 6>::Zero(), Eigen::MatrixXd::Zero(6, 0), 1.0,
+                                             1e-12, &cov));
+}
+
+// The refinement's covariance against ceres::Covariance (DENSE_SVD over pose and points) on the same problem.
+TEST(RefineCovariance, MatchesCeresCovarianceOnTheSameProblem) {
+  constexpr double kRelTol = 1e-6;
+  for (CameraClass c : {CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
+    SyntheticSceneOptions scene_options;
+    scene_options.camera_class = c;
+    scene_options.num_correspondences = 20;
+    scene_options.noise_rad = kOnePixelRad;
+    scene_options.seed = 5;
+    const SyntheticScene scene = MakeSyntheticScene(scene_options);
+    RefineOptions options;
+    options.noise_sigma_rad = 1.0;  // the raw inverse information
+    RefineResult result;
+    ASSERT_TRUE(RefineRelativePose(options, scene.rays1, scene.rays2, c, scene.cam2_from_cam1, &result).ok());
+    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
+
+    // Rebuild the problem at the optimum: pose (quaternion x Euclidean), homogeneous points (sphere, scale 1).
+    const Eigen::Quaterniond q(result.cam2_from_cam1.rotation);
+    double pose[7] = {q.x(), q.y(), q.z(), q.w(), result.cam2_from_cam1.translation.x(),
+                      result.cam2_from_cam1.translation.y(), result.cam2_from_cam1.translation.z()};
+    std::vector<Eigen::Vector4d> points = result.points1;
+    ceres::Problem problem;
+    problem.AddParameterBlock(pose, 7, CreatePoseManifold(c).release());
+    for (size_t i = 0; i < points.size(); ++i) {
+      problem.AddResidualBlock(GoldStandardAngularError::Create(scene.rays1[i], scene.rays2[i], 1.0), nullptr, pose,
+                               points[i].data());
+      problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
+    }
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::DENSE_SVD;
+    ceres::Covariance covariance(cov_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {{pose, pose}};
+    ASSERT_TRUE(covariance.Compute(blocks, &problem));
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent;
+    ASSERT_TRUE(covariance.GetCovarianceMatrixInTangentSpace({pose}, tangent.data()));
+    // Ceres' tangent is (half rotation vector, t): omega = 2 delta.
+    Eigen::Matrix<double, 6, 6> to_pose = Eigen::Matrix<double, 6, 6>::Identity();
+    to_pose.topLeftCorner<3, 3>() *= 2.0;
+    const Eigen::Matrix<double, 6, 6> expected = to_pose * tangent * to_pose.transpose();
+    EXPECT_LT((result.covariance.covariance - expected).norm(), kRelTol * expected.norm()) << CameraClassName(c);
+  }
+}
+
+struct SpreadCase {
+  CameraClass camera_class;
+  RefineMode mode;
+};
+
+class CovarianceSpread : public ::testing::TestWithParam<SpreadCase> {};
+
+// The reported covariance matches the spread of the estimates: over 200 trials at 1 px, the mean of
+// e^T Sigma^+ e (e = [omega; dt] error of the estimate, Sigma^+ the pseudo-inverse: observable directions only)
+// is within 15 % of the number of observable degrees of freedom. Sigma is scaled by the a-posteriori noise.
+TEST_P(CovarianceSpread, NormalisedErrorsMatchTheObservableDof) {
+  constexpr int kTrials = 200;
+  constexpr double kRelTol = 0.15;
+  const CameraClass c = GetParam().camera_class;
+  const int dof = PoseTangentSize(c);
+  SyntheticSceneOptions scene_options;
+  scene_options.camera_class = c;
+  scene_options.num_correspondences = 100;
+  scene_options.random_local_frames = true;
+  scene_options.seed = 8;
+  const SyntheticScene scene = MakeSyntheticScene(scene_options);
+  const Rigid3d& truth = scene.cam2_from_cam1;
+  // The unobservable components keep their start values, so start from the truth moved along observable
+  // directions only: the pose manifold at the truth (orthographic: the truth's leaf; central: |baseline|).
+  const Eigen::Vector3d d = scene.rays1[0].direction.normalized();
+  const std::unique_ptr<ceres::Manifold> manifold = CreatePoseManifold(c, d, d);
+  const Eigen::Vector3d centre = scene.canonical_from_local.Inverse().translation;
+  Random rng(31);
+  double sum_nse = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    std::vector<Ray> rays1, rays2;
+    if (c == CameraClass::kCentralInfinite) {
+      std::vector<Eigen::Vector3d> points2;
+      for (const Eigen::Vector3d& x : scene.points1) points2.push_back(truth * x);
+      rays1 = AddOrthographicNoise(scene.rays1, scene.points1, kOnePixelRad, &rng);
+      rays2 = AddOrthographicNoise(scene.rays2, points2, kOnePixelRad, &rng);
+    } else {
+      rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
+      rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
+    }
+    // Start: in central-finite frames centred on the camera (as the refinement works) move by a random tangent
+    // step; the manifold keeps |baseline| (central-finite) or beta, t3, t_par (central-infinite).
+    const Rigid3d shift(Eigen::Matrix3d::Identity(), -centre);
+    const Rigid3d centred = c == CameraClass::kCentralFinite ? shift * truth * shift.Inverse() : truth;
+    const Eigen::Quaterniond q(centred.rotation);
+    double x[7] = {q.x(), q.y(), q.z(), q.w(), centred.translation.x(), centred.translation.y(),
+                   centred.translation.z()};
+    Eigen::VectorXd delta(dof);
+    for (int i = 0; i < dof; ++i) delta(i) = rng.Normal(0.0, 0.01);
+    double y[7];
+    ASSERT_TRUE(manifold->Plus(x, delta.data(), y));
+    const Eigen::Matrix3d r = Eigen::Quaterniond(y[3], y[0], y[1], y[2]).normalized().toRotationMatrix();
+    Rigid3d start(r, Eigen::Vector3d(y[4], y[5], y[6]));
+    if (c == CameraClass::kCentralFinite) start = shift.Inverse() * start * shift;
+
+    RefineOptions options;
+    options.mode = GetParam().mode;
+    RefineResult result;
+    ASSERT_TRUE(RefineRelativePose(options, rays1, rays2, c, start, &result).ok());
+    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
+    const PoseCovariance& cov = result.covariance;
+    ASSERT_EQ(cov.num_observable, dof);
+    ASSERT_EQ(cov.unobservable_directions.cols(), 6 - dof);
+    if (6 - dof > 0) {
+      EXPECT_LT((cov.covariance * cov.unobservable_directions).norm(), 1e-12 * cov.covariance.norm());
+    }
+    const Eigen::Matrix<double, 6, 1> e = PoseError(result.cam2_from_cam1, truth);
+    sum_nse += e.dot(cov.covariance.completeOrthogonalDecomposition().pseudoInverse() * e);
+  }
+  const double mean_nse = sum_nse / kTrials;
+  std::printf("[ spread   ] %s %s: mean normalised squared error %.3f for %d observable DOF\n", CameraClassName(c),
+              GetParam().mode == RefineMode::kGoldStandard ? "gold" : "sampson", mean_nse, dof);
+  EXPECT_NEAR(mean_nse / dof, 1.0, kRelTol);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SimpleNoiseClasses, CovarianceSpread,
+    ::testing::Values(SpreadCase{CameraClass::kNonCentral, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kAxialFinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kCentralFinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kCentralInfinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kNonCentral, RefineMode::kSampson},
+                      SpreadCase{CameraClass::kCentralInfinite, RefineMode::kSampson}),
+    [](const ::testing::TestParamInfo<SpreadCase>& info) {
+      std::string name = CameraClassName(info.param.camera_class);
+      for (char& ch : name) {
+        if (ch == '-') ch = '_';
+      }
+      return std::string(info.param.mode == RefineMode::kGoldStandard ? "gold_" : "sampson_") + name;
+    });
+
+TEST(UnobservablePoseDirections, AreNullMotionsOfTheNoiselessProblem) {
+  // Moving the truth along a reported direction keeps every ray pair intersecting (zero Sampson residuals)
+  // to first order; moving it along any other direction does not.
+  constexpr double kStep = 1e-6;
+  for (CameraClass c : {CameraClass::kCentralFinite, CameraClass::kCentralInfinite}) {
+    SyntheticSceneOptions scene_options;
+    scene_options.camera_class = c;
+    scene_options.num_correspondences = 30;
+    scene_options.random_local_frames = true;
+    scene_options.seed = 4;
+    const SyntheticScene scene = MakeSyntheticScene(scene_options);
+    const Rigid3d& truth = scene.cam2_from_cam1;
+    const Eigen::Vector3d centre = scene.canonical_from_local.Inverse().translation;
+    const Eigen::Vector3d d = scene.rays1[0].direction.normalized();
+    const Eigen::MatrixXd u = UnobservablePoseDirections(c, truth, centre, centre, d, d);
+    ASSERT_EQ(u.cols(), c == CameraClass::kCentralFinite ? 1 : 3);
+    EXPECT_LT((u.transpose() * u - Eigen::MatrixXd::Identity(u.cols(), u.cols())).norm(), 1e-12);
+    auto max_residual = [&](const Eigen::Matrix<double, 6, 1>& motion) {
+      const Eigen::Vector3d w = kStep * motion.head<3>();
+      const Rigid3d moved(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitX())
+                                  .toRotationMatrix() *
+                              truth.rotation,
+                          truth.translation + kStep * motion.tail<3>());
+      const Eigen::Quaterniond q(moved.rotation);
+      const double pose[7] = {q.x(), q.y(), q.z(), q.w(), moved.translation.x(), moved.translation.y(),
+                              moved.translation.z()};
+      double worst = 0.0;
+      for (size_t i = 0; i < scene.rays1.size(); ++i) {
+        std::unique_ptr<ceres::CostFunction> f(SampsonAngularError::Create(scene.rays1[i], scene.rays2[i]));
+        const double* params[1] = {pose};
+        double r;
+        EXPECT_TRUE(f->Evaluate(params, &r, nullptr));
+        worst = std::max(worst, std::abs(r));
+      }
+      return worst;
+    };
+    for (int j = 0; j < u.cols(); ++j) {
+      EXPECT_LT(max_residual(u.col(j)), 1e-3 * kStep) << CameraClassName(c) << " direction " << j;
+    }
+    // The observable complement moves the residuals at first order.
+    const Eigen::MatrixXd q = Eigen::JacobiSVD<Eigen::MatrixXd>(u, Eigen::ComputeFullU).matrixU();
+    for (int j = static_cast<int>(u.cols()); j < 6; ++j) {
+      EXPECT_GT(max_residual(q.col(j)), 1e-2 * kStep) << CameraClassName(c) << " complement " << j;
+    }
+  }
+}
+
+// A camera facing a small spherical mirror is nearly central: emulated by a non-central camera whose ray
+// origins lie within 1 cm (a fresh origin per ray). Rotation stays as well determined as with a 0.5 m rig,
+// but the scale of t is barely observable: its reported standard deviation is a large fraction of |t|, and
+// matches the spread of |t| over repeated noise.
+TEST(RefineCovariance, NearlyCentralCameraHasAWeakScale) {
+  constexpr int kTrials = 200;
+  auto refine_scene = [](double rig_radius, int trials, double* scale_std, double* rotation_std,
+                         double* scale_rms_error, double* t_norm) {
+    SyntheticCamera camera;
+    camera.camera_class = CameraClass::kNonCentral;
+    camera.rig_radius = rig_radius;  // rig_centres empty: a fresh origin per ray
+    SyntheticSceneOptions scene_options;
+    scene_options.num_correspondences = 100;
+    scene_options.seed = 4;
+    const SyntheticScene scene = MakeSyntheticScene(scene_options, camera);
+    const Rigid3d& truth = scene.cam2_from_cam1;
+    const Eigen::Vector3d t_hat = truth.translation.normalized();
+    Random rng(6);
+    double sum_var = 0.0, sum_rot_var = 0.0, sum_sq = 0.0;
+    for (int trial = 0; trial < trials; ++trial) {
+      const std::vector<Ray> rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
+      const std::vector<Ray> rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
+      RefineResult result;
+      EXPECT_TRUE(RefineRelativePose(RefineOptions(), rays1, rays2, CameraClass::kNonCentral,
+                                     PerturbPose(truth, 1.0 * kDegToRad, 0.02, &rng), &result)
+                      .ok());
+      EXPECT_TRUE(result.has_covariance);
+      sum_var += t_hat.dot(result.covariance.covariance.bottomRightCorner<3, 3>() * t_hat);
+      sum_rot_var += result.covariance.covariance.topLeftCorner<3, 3>().trace();
+      const double scale_error = result.cam2_from_cam1.translation.dot(t_hat) - truth.translation.norm();
+      sum_sq += scale_error * scale_error;
+    }
+    *scale_std = std::sqrt(sum_var / trials);
+    *rotation_std = std::sqrt(sum_rot_var / trials);
+    *scale_rms_error = std::sqrt(sum_sq / trials);
+    *t_norm = truth.translation.norm();
+  };
+  double rig_scale, rig_rotation, rig_rms, rig_t;
+  double mirror_scale, mirror_rotation, mirror_rms, mirror_t;
+  refine_scene(0.5, 20, &rig_scale, &rig_rotation, &rig_rms, &rig_t);
+  refine_scene(0.01, kTrials, &mirror_scale, &mirror_rotation, &mirror_rms, &mirror_t);
+  std::printf("[ scale    ] origins within 0.5 m: std(|t|) %.4g (%.2f %% of |t| = %.3f), rotation std %.3g rad\n",
+              rig_scale, 100.0 * rig_scale / rig_t, rig_t, rig_rotation);
+  std::printf("[ scale    ] origins within 1 cm: std(|t|) %.4g (%.1f %% of |t|), rotation std %.3g rad; "
+              "RMS |t| error over %d trials %.4g\n",
+              mirror_scale, 100.0 * mirror_scale / mirror_t, mirror_rotation, kTrials, mirror_rms);
+  EXPECT_GT(mirror_scale / mirror_t, 0.1);
+  EXPECT_GT(mirror_scale, 20.0 * rig_scale);
+  EXPECT_LT(mirror_rotation, 1.5 * rig_rotation);
+  EXPECT_NEAR(mirror_rms / mirror_scale, 1.0, 0.25);
+}
+
+}  // namespace
+}  // namespace ncsfm
