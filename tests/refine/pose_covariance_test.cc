@@ -124,7 +124,9 @@ TEST(PoseCovarianceFromInformation, InvertsOnlyTheObservableDirections) {
                                              1e-12, &cov));
 }
 
-// The refinement's covariance against ceres::Covariance (DENSE_SVD over pose and points) on the same problem.
+// The refinement's covariance against ceres::Covariance (sparse QR over pose and points, which are full rank on
+// their manifolds) on the same problem. (Not DENSE_SVD: in sanitizer builds our Eigen allocates differently from
+// the prebuilt Ceres, and its SVD then frees memory our instantiation allocated.)
 TEST(RefineCovariance, MatchesCeresCovarianceOnTheSameProblem) {
   constexpr double kRelTol = 1e-6;
   for (CameraClass c : {CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
@@ -153,7 +155,7 @@ TEST(RefineCovariance, MatchesCeresCovarianceOnTheSameProblem) {
       problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
     }
     ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
+    cov_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(cov_options);
     std::vector<std::pair<const double*, const double*>> blocks = {{pose, pose}};
     ASSERT_TRUE(covariance.Compute(blocks, &problem));

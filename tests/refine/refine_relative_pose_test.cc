@@ -359,6 +359,25 @@ TEST(RobustRefinement, LossesResistGrossOutliers) {
   }
 }
 
+// Two threads give the same refinement as one (Ceres evaluates the blocks in parallel; sums may be reordered).
+TEST(RefineRelativePose, ThreadsDoNotChangeTheResult) {
+  SyntheticSceneOptions scene_options;
+  scene_options.num_correspondences = 200;
+  scene_options.noise_rad = kOnePixelRad;
+  scene_options.seed = 12;
+  const SyntheticScene scene = MakeSyntheticScene(scene_options);
+  Random rng(12);
+  const Rigid3d start = PerturbPose(scene.cam2_from_cam1, kStartRotationRad, kStartTranslationFraction, &rng);
+  RefineOptions options;
+  RefineResult one, two;
+  ASSERT_TRUE(RefineRelativePose(options, scene.rays1, scene.rays2, CameraClass::kNonCentral, start, &one).ok());
+  options.num_threads = 2;
+  ASSERT_TRUE(RefineRelativePose(options, scene.rays1, scene.rays2, CameraClass::kNonCentral, start, &two).ok());
+  EXPECT_LT(RotationAngleBetween(one.cam2_from_cam1.rotation, two.cam2_from_cam1.rotation), 1e-10);
+  EXPECT_LT((one.cam2_from_cam1.translation - two.cam2_from_cam1.translation).norm(), 1e-10);
+  EXPECT_LT((one.covariance.covariance - two.covariance.covariance).norm(), 1e-8 * one.covariance.covariance.norm());
+}
+
 class InvalidInput : public ::testing::Test {
  protected:
   void SetUp() override {

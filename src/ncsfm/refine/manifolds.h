@@ -32,8 +32,8 @@ namespace ncsfm {
 // which moves alpha, gamma and t_perp by exactly the deltas and leaves beta, t3 and t_par at their values at
 // the start of the refinement: the unobservable components are FIXED, not estimated. Undefined at
 // beta = 0 or pi (R d1 = ±d2), where the orthographic two-view problem itself degenerates (E = 0).
-// Minus(y, x) inverts Plus for y on x's leaf (same beta, t3, t_par); for other y it returns the observable
-// differences (alpha, gamma, t_perp measured as above), which is what tests compare.
+// Minus(y, x) inverts Plus for y on x's leaf (same beta, t3, t_par), which is what Ceres needs; it is defined
+// and smooth for other y too (it then measures alpha and gamma by the projections above).
 struct OrthographicPoseParametrization {
   Eigen::Vector3d d1 = Eigen::Vector3d::UnitZ();  // unit, view-1 frame
   Eigen::Vector3d d2 = Eigen::Vector3d::UnitZ();  // unit, view-2 frame

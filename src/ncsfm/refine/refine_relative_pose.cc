@@ -170,10 +170,11 @@ bool RefineOptions::IsValid(std::string* error) const {
   return true;
 }
 
-Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
-                          CameraClass camera_class, const Rigid3d& initial_cam2_from_cam1, RefineResult* result) {
-  CHECK(result != nullptr);
-  const Clock::time_point start = Clock::now();
+namespace {
+
+// Everything but the data checks of RefineRelativePose: returns kInvalidArgument or kUnderdetermined.
+Status ValidateInput(const RefineOptions& options, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                     CameraClass camera_class, const Rigid3d& initial) {
   std::string error;
   if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "RefineOptions: " + error);
   if (rays1.size() != rays2.size()) {
@@ -185,89 +186,74 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   if (!status.ok()) return status;
   status = ValidateRays(rays2, "ray of view 2");
   if (!status.ok()) return status;
-  const Eigen::Matrix3d& r0 = initial_cam2_from_cam1.rotation;
-  const Eigen::Vector3d& t0 = initial_cam2_from_cam1.translation;
-  if (!r0.allFinite() || !t0.allFinite() ||
-      (r0.transpose() * r0 - Eigen::Matrix3d::Identity()).norm() > kMaxRotationOrthonormalityError ||
-      !(r0.determinant() > 0.0)) {
+  const Eigen::Matrix3d& r = initial.rotation;
+  if (!r.allFinite() || !initial.translation.allFinite() ||
+      (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > kMaxRotationOrthonormalityError ||
+      !(r.determinant() > 0.0)) {
     return Status(StatusCode::kInvalidArgument, "the initial pose is not finite or its rotation is not in SO(3)");
   }
-  const int n = static_cast<int>(rays1.size());
   const int k = PoseTangentSize(camera_class);
-  if (n < k) {
-    return Status(StatusCode::kUnderdetermined,
-                  std::to_string(n) + " correspondences for the " + std::to_string(k) + " pose degrees of freedom of a " +
-                      CameraClassName(camera_class) + " camera");
+  if (static_cast<int>(rays1.size()) < k) {
+    return Status(StatusCode::kUnderdetermined, std::to_string(rays1.size()) + " correspondences for the " +
+                                                    std::to_string(k) + " pose degrees of freedom of a " +
+                                                    CameraClassName(camera_class) + " camera");
   }
-  // Working frames. Central-finite: frames centred on each view's centre c_i (the least-squares intersection of
-  // its rays), X'_i = X_i - c_i, so that t' = R c1 + t - c2 is the baseline and SphereManifold<3> on t' fixes
-  // exactly the unobservable scale. (On t itself |t| = const is not the scale gauge when the centre is off the
-  // frame origin: it meets the family of equally good poses t = s b - R c1 + c2 twice.) Translating a frame moves
-  // origins and points together, so the angles, hence the costs, are unchanged. Other classes: c_i = 0.
+  return Status::Ok();
+}
+
+// The frames the problem is solved in, and the class geometry the manifolds need.
+// Central-finite: frames centred on each view's centre c_i (the least-squares intersection of its rays),
+// X'_i = X_i - c_i, so that t' = R c1 + t - c2 is the baseline and SphereManifold<3> on t' fixes exactly the
+// unobservable scale. (On t itself, |t| = const is not the scale gauge when a centre is off the frame origin: it
+// meets the family of equally good poses t = s b - R c1 + c2 twice, and the refinement was seen to converge to
+// the wrong one.) Translating a frame moves origins and points together, so the angles are unchanged.
+// Other classes: c_i = 0. Central-infinite: d_i, the common ray direction of view i.
+struct WorkingFrames {
   Eigen::Vector3d c1 = Eigen::Vector3d::Zero(), c2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d1 = Eigen::Vector3d::UnitZ(), d2 = Eigen::Vector3d::UnitZ();
+  std::vector<Ray> rays1, rays2;
+  Rigid3d initial;  // X'2 = R X'1 + t',  t' = R c1 + t - c2
+};
+
+Status MakeWorkingFrames(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, CameraClass camera_class,
+                         const Rigid3d& initial, WorkingFrames* frames) {
+  WorkingFrames& f = *frames;
   if (camera_class == CameraClass::kCentralFinite) {
     MultiRayTriangulation centre;
     if (!TriangulateRays(rays1, &centre)) {
       return Status(StatusCode::kDegenerate, "central-finite: the rays of view 1 do not define a centre");
     }
-    c1 = centre.point;
+    f.c1 = centre.point;
     if (!TriangulateRays(rays2, &centre)) {
       return Status(StatusCode::kDegenerate, "central-finite: the rays of view 2 do not define a centre");
     }
-    c2 = centre.point;
+    f.c2 = centre.point;
   }
-  std::vector<Ray> work1 = rays1, work2 = rays2;
-  for (Ray& r : work1) r.origin -= c1;
-  for (Ray& r : work2) r.origin -= c2;
-  const Rigid3d work_initial(r0, r0 * c1 + t0 - c2);
-  if (camera_class == CameraClass::kCentralFinite && !(work_initial.translation.norm() > 0.0)) {
+  f.rays1 = rays1;
+  f.rays2 = rays2;
+  for (Ray& r : f.rays1) r.origin -= f.c1;
+  for (Ray& r : f.rays2) r.origin -= f.c2;
+  f.initial = Rigid3d(initial.rotation, initial.rotation * f.c1 + initial.translation - f.c2);
+  if (camera_class == CameraClass::kCentralFinite && !(f.initial.translation.norm() > 0.0)) {
     return Status(StatusCode::kInvalidArgument,
                   "central-finite: the initial baseline R c1 + t - c2 is zero (its norm fixes the unobservable scale)");
   }
-  Eigen::Vector3d d1 = Eigen::Vector3d::UnitZ(), d2 = Eigen::Vector3d::UnitZ();
   if (camera_class == CameraClass::kCentralInfinite) {
-    if (!CommonDirection(rays1, kCentralInfiniteMaxSpreadRad, &d1) ||
-        !CommonDirection(rays2, kCentralInfiniteMaxSpreadRad, &d2)) {
+    if (!CommonDirection(rays1, kCentralInfiniteMaxSpreadRad, &f.d1) ||
+        !CommonDirection(rays2, kCentralInfiniteMaxSpreadRad, &f.d2)) {
       return Status(StatusCode::kInvalidArgument, "central-infinite: the rays of a view are not parallel");
     }
-    const double beta = AngleBetweenVectors(r0 * d1, d2);
+    const double beta = AngleBetweenVectors(initial.rotation * f.d1, f.d2);
     if (beta < kMinOrthographicBetaRad || beta > M_PI - kMinOrthographicBetaRad) {
       return Status(StatusCode::kDegenerate,
                     "central-infinite: R d1 is parallel to d2 (beta = 0): the two views do not determine the pose");
     }
   }
+  return Status::Ok();
+}
 
-  RefineResult out;
-  out.unobservable = UnobservableFlags(camera_class);
-  const bool gold = options.mode == RefineMode::kGoldStandard;
-
-  // Pose block: (qx, qy, qz, qw, tx, ty, tz) of the working frames.
-  double pose[kPoseBlockSize];
-  {
-    const Eigen::Quaterniond q = Eigen::Quaterniond(r0).normalized();
-    std::copy(q.coeffs().data(), q.coeffs().data() + 4, pose);
-    std::copy(work_initial.translation.data(), work_initial.translation.data() + 3, pose + 4);
-  }
-  std::vector<Eigen::Vector4d> points;
-  double point_scale = 1.0;
-  if (gold) points = InitialPoints(work1, work2, work_initial, &point_scale);
-
-  ceres::Problem problem;
-  problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, d1, d2).release());
-  ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
-  std::vector<ceres::ResidualBlockId> residual_blocks;
-  residual_blocks.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    if (gold) {
-      residual_blocks.push_back(problem.AddResidualBlock(GoldStandardAngularError::Create(work1[i], work2[i], point_scale),
-                                                         loss, pose, points[i].data()));
-      problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
-    } else {
-      residual_blocks.push_back(
-          problem.AddResidualBlock(SampsonAngularError::Create(work1[i], work2[i]), loss, pose));
-    }
-  }
-
+ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, double* pose,
+                                     std::vector<Eigen::Vector4d>* points) {
   ceres::Solver::Options solver_options;
   solver_options.max_num_iterations = options.max_num_iterations;
   solver_options.function_tolerance = options.function_tolerance;
@@ -275,24 +261,116 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
-  if (gold) {
-    solver_options.linear_solver_type = options.linear_solver_type;
-    if (IsSchurSolver(options.linear_solver_type)) {
-      auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-      for (Eigen::Vector4d& h : points) ordering->AddElementToGroup(h.data(), 0);
-      ordering->AddElementToGroup(pose, 1);
-      solver_options.linear_solver_ordering = ordering;
-      if (options.linear_solver_type == ceres::ITERATIVE_SCHUR) solver_options.preconditioner_type = ceres::SCHUR_JACOBI;
-    }
-  } else {
+  if (!gold) {
     solver_options.linear_solver_type = ceres::DENSE_QR;
+    return solver_options;
   }
+  solver_options.linear_solver_type = options.linear_solver_type;
+  if (IsSchurSolver(options.linear_solver_type)) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (Eigen::Vector4d& h : *points) ordering->AddElementToGroup(h.data(), 0);
+    ordering->AddElementToGroup(pose, 1);
+    solver_options.linear_solver_ordering = ordering;
+    if (options.linear_solver_type == ceres::ITERATIVE_SCHUR) solver_options.preconditioner_type = ceres::SCHUR_JACOBI;
+  }
+  return solver_options;
+}
+
+// Fills result->covariance (see RefineOptions::noise_sigma_rad and pose_covariance.h). Changes the pose manifold
+// of `problem`, so it must come last.
+void ComputeCovariance(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
+                       double final_cost, const std::vector<ceres::ResidualBlockId>& residual_blocks, double* pose,
+                       std::vector<Eigen::Vector4d>* points, ceres::Problem* problem, RefineResult* result) {
+  const int n = static_cast<int>(residual_blocks.size());
+  const int redundancy = n - PoseTangentSize(camera_class);
+  double sigma = options.noise_sigma_rad;
+  if (sigma == 0.0 && redundancy > 0) sigma = std::sqrt(2.0 * final_cost / redundancy);
+  if (!(sigma > 0.0)) {
+    result->covariance_message = redundancy > 0 ? "the final cost is zero: no noise level to scale the covariance"
+                                                : "no redundancy (N = k) to estimate the noise: set noise_sigma_rad";
+    return;
+  }
+  // The information of the full 6-DOF pose, whatever the class: swap the pose manifold for the unconstrained one
+  // (tangent: half rotation vector on the left, then t'), eliminate the points, and change the columns to
+  // [omega; dt] of the original frames: omega = 2 delta, and t' = t + R c1 - c2 gives dt' = dt - [R c1]x omega.
+  problem->SetManifold(pose, new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = residual_blocks;
+  eval.parameter_blocks.push_back(pose);
+  for (Eigen::Vector4d& h : *points) eval.parameter_blocks.push_back(h.data());
+  eval.apply_loss_function = true;
+  eval.num_threads = options.num_threads;
+  ceres::CRSMatrix jacobian;
+  Eigen::MatrixXd information;
+  const bool gold = !points->empty();
+  if (!problem->Evaluate(eval, nullptr, nullptr, nullptr, &jacobian) ||
+      !SchurComplementPoseInformation(jacobian, 6, gold ? 4 : 1, gold ? n : 0, &information)) {
+    result->covariance_message = "the Jacobian could not be evaluated";
+    return;
+  }
+  Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Identity();
+  m.topLeftCorner<3, 3>() *= 0.5;
+  m.bottomLeftCorner<3, 3>() = -Skew(result->cam2_from_cam1.rotation * frames.c1);
+  const Eigen::Matrix<double, 6, 6> pose_information = m.transpose() * information * m;
+  const Eigen::MatrixXd unobservable =
+      UnobservablePoseDirections(camera_class, result->cam2_from_cam1, frames.c1, frames.c2, frames.d1, frames.d2);
+  if (PoseCovarianceFromInformation(pose_information, unobservable, sigma, options.min_reciprocal_condition_number,
+                                    &result->covariance)) {
+    result->has_covariance = true;
+  } else {
+    result->covariance_message = "the pose information matrix is zero or not finite";
+  }
+}
+
+}  // namespace
+
+Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                          CameraClass camera_class, const Rigid3d& initial_cam2_from_cam1, RefineResult* result) {
+  CHECK(result != nullptr);
+  const Clock::time_point start = Clock::now();
+  Status status = ValidateInput(options, rays1, rays2, camera_class, initial_cam2_from_cam1);
+  if (!status.ok()) return status;
+  WorkingFrames frames;
+  status = MakeWorkingFrames(rays1, rays2, camera_class, initial_cam2_from_cam1, &frames);
+  if (!status.ok()) return status;
+
+  const int n = static_cast<int>(rays1.size());
+  const bool gold = options.mode == RefineMode::kGoldStandard;
+  RefineResult out;
+  out.unobservable = UnobservableFlags(camera_class);
+
+  // Pose block (qx, qy, qz, qw, t') and homogeneous points, in the working frames.
+  double pose[kPoseBlockSize];
+  const Eigen::Quaterniond q0 = Eigen::Quaterniond(frames.initial.rotation).normalized();
+  std::copy(q0.coeffs().data(), q0.coeffs().data() + 4, pose);
+  std::copy(frames.initial.translation.data(), frames.initial.translation.data() + 3, pose + 4);
+  std::vector<Eigen::Vector4d> points;
+  double point_scale = 1.0;
+  if (gold) points = InitialPoints(frames.rays1, frames.rays2, frames.initial, &point_scale);
+
+  ceres::Problem problem;
+  problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, frames.d1, frames.d2).release());
+  ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+  residual_blocks.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    if (gold) {
+      residual_blocks.push_back(problem.AddResidualBlock(
+          GoldStandardAngularError::Create(frames.rays1[i], frames.rays2[i], point_scale), loss, pose,
+          points[i].data()));
+      problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
+    } else {
+      residual_blocks.push_back(
+          problem.AddResidualBlock(SampsonAngularError::Create(frames.rays1[i], frames.rays2[i]), loss, pose));
+    }
+  }
+
+  const ceres::Solver::Options solver_options = SolverOptions(options, gold, pose, &points);
   const Clock::time_point solve_start = Clock::now();
   out.setup_time_s = Seconds(start, solve_start);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
-  const Clock::time_point solve_end = Clock::now();
-  out.solve_time_s = Seconds(solve_start, solve_end);
+  out.solve_time_s = Seconds(solve_start, Clock::now());
   out.termination_type = ceres::TerminationTypeToString(summary.termination_type);
   out.message = summary.message;
   if (!summary.IsSolutionUsable()) {
@@ -302,82 +380,38 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   out.num_iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
-  {
-    // Back from the working frames: t = t' - R c1 + c2, X1 = X'1 + c1.
-    const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
-    out.cam2_from_cam1 = Rigid3d(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * c1 + c2);
-  }
-  if (gold) {
-    // Internal X' = L x / w in the working frame -> (x, w / L) -> X = X' + c1: (x + (w / L) c1, w / L).
-    out.points1.reserve(n);
-    for (const Eigen::Vector4d& h : points) {
-      const double w = h(3) / point_scale;
-      out.points1.push_back(Eigen::Vector4d(h(0) + w * c1(0), h(1) + w * c1(1), h(2) + w * c1(2), w).normalized());
-    }
+  // Back from the working frames: t = t' - R c1 + c2; X'1 = L x / w -> (x, w / L) -> X1 = X'1 + c1.
+  const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
+  out.cam2_from_cam1 = Rigid3d(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * frames.c1 + frames.c2);
+  out.points1.reserve(points.size());
+  for (const Eigen::Vector4d& h : points) {
+    const double w = h(3) / point_scale;
+    out.points1.push_back((Eigen::Vector4d() << h.head<3>() + w * frames.c1, w).finished().normalized());
   }
 
   // Per-correspondence angular errors: the residual norms without the loss.
-  {
-    ceres::Problem::EvaluateOptions eval;
-    eval.residual_blocks = residual_blocks;
-    eval.apply_loss_function = false;
-    eval.num_threads = options.num_threads;
-    std::vector<double> residuals;
-    if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, nullptr)) {
-      return Status(StatusCode::kNoSolution, "the residuals cannot be evaluated at the refined pose");
-    }
-    const int per_block = gold ? 4 : 1;
-    out.angular_errors_rad.resize(n);
-    double sum_sq = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + per_block * i, per_block);
-      out.angular_errors_rad[i] = r.norm();
-      sum_sq += r.squaredNorm();
-    }
-    out.rms_angular_error_deg = std::sqrt(sum_sq / n) * 180.0 / M_PI;
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = residual_blocks;
+  eval.apply_loss_function = false;
+  eval.num_threads = options.num_threads;
+  std::vector<double> residuals;
+  if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, nullptr)) {
+    return Status(StatusCode::kNoSolution, "the residuals cannot be evaluated at the refined pose");
   }
+  const int per_block = gold ? 4 : 1;
+  out.angular_errors_rad.resize(n);
+  double sum_sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::VectorXd> ri(residuals.data() + per_block * i, per_block);
+    out.angular_errors_rad[i] = ri.norm();
+    sum_sq += ri.squaredNorm();
+  }
+  out.rms_angular_error_deg = std::sqrt(sum_sq / n) * 180.0 / M_PI;
 
   if (options.compute_covariance) {
     const Clock::time_point cov_start = Clock::now();
-    const int redundancy = n - k;
-    double sigma = options.noise_sigma_rad;
-    if (sigma == 0.0 && redundancy > 0) sigma = std::sqrt(2.0 * summary.final_cost / redundancy);
-    if (!(sigma > 0.0)) {
-      out.covariance_message = redundancy > 0 ? "the final cost is zero: no noise level to scale the covariance"
-                                              : "no redundancy (N = k) to estimate the noise: set noise_sigma_rad";
-    } else {
-      // The information of the full 6-DOF pose, whatever the class: swap the pose manifold for the unconstrained
-      // one (tangent: half rotation vector on the left, then t), eliminate the points, and convert the
-      // columns to [omega; dt] of the original frames: omega = 2 delta, and t' = t + R c1 - c2 gives
-      // J_omega = J_delta / 2 - J_t' [R c1]x.
-      problem.SetManifold(pose, new ceres::ProductManifold<ceres::EigenQuaternionManifold,
-                                                            ceres::EuclideanManifold<3>>);
-      ceres::Problem::EvaluateOptions eval;
-      eval.residual_blocks = residual_blocks;
-      eval.parameter_blocks.push_back(pose);
-      for (Eigen::Vector4d& h : points) eval.parameter_blocks.push_back(h.data());
-      eval.apply_loss_function = true;
-      eval.num_threads = options.num_threads;
-      ceres::CRSMatrix jacobian;
-      Eigen::MatrixXd information;
-      if (!problem.Evaluate(eval, nullptr, nullptr, nullptr, &jacobian) ||
-          !SchurComplementPoseInformation(jacobian, 6, gold ? 4 : 1, gold ? n : 0, &information)) {
-        out.covariance_message = "the Jacobian could not be evaluated";
-      } else {
-        Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Identity();
-        m.topLeftCorner<3, 3>() *= 0.5;
-        m.bottomLeftCorner<3, 3>() = -Skew(out.cam2_from_cam1.rotation * c1);
-        const Eigen::Matrix<double, 6, 6> pose_information = m.transpose() * information * m;
-        const Eigen::MatrixXd unobservable =
-            UnobservablePoseDirections(camera_class, out.cam2_from_cam1, c1, c2, d1, d2);
-        if (PoseCovarianceFromInformation(pose_information, unobservable, sigma,
-                                          options.min_reciprocal_condition_number, &out.covariance)) {
-          out.has_covariance = true;
-        } else {
-          out.covariance_message = "the pose information matrix is zero or not finite";
-        }
-      }
-    }
+    ComputeCovariance(options, camera_class, frames, summary.final_cost, residual_blocks, pose, &points, &problem,
+                      &out);
     out.covariance_time_s = Seconds(cov_start, Clock::now());
   }
   out.total_time_s = Seconds(start, Clock::now());

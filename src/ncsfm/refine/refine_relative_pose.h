@@ -22,9 +22,9 @@ namespace ncsfm {
 // Error model: each observed ray is its origin o plus a direction d perturbed by isotropic noise of sigma rad
 // per tangent axis; angles are measured from the ray's ORIGIN (where light reaches the camera).
 //   kGoldStandard: pose plus one scene point X_i per correspondence (homogeneous, so that points may go to
-//     infinity; initialised by midpoint triangulation with the initial pose), minimising sum_i rho(|r_i|^2), r_i = the 4 angle-vector residuals of
-//     GoldStandardAngularError (cost_functions.h): maximum likelihood under the model above. The point blocks
-//     are eliminated by the Schur complement, so an iteration costs O(N).
+//     infinity; initialised by midpoint triangulation with the initial pose), minimising sum_i rho(|r_i|^2),
+//     r_i = the 4 angle-vector residuals of GoldStandardAngularError (cost_functions.h): maximum likelihood
+//     under the model above. The point blocks are eliminated by the Schur complement: an iteration costs O(N).
 //   kSampson: pose only, r_i = SampsonAngularError, the first-order approximation of the same angular
 //     distance. Faster (no points) and as accurate to first order in sigma.
 // Pose manifold per class (manifolds.h, MATH.md §5): all 6 pose DOF for axial, x-slit and non-central
@@ -89,8 +89,9 @@ struct RefineResult {
   std::string termination_type;        // ceres::TerminationTypeToString
   std::string message;                 // Ceres' summary message
   unsigned unobservable = 0;           // UnobservableComponent flags of the class (pose/relative_pose_candidate.h)
-  // Covariance of the refined pose (pose_covariance.h: [omega left, in the view-2 frame; dt]); has_covariance
-  // is false if it was not requested or could not be computed (covariance_message says why).
+  // Covariance of the refined pose (pose_covariance.h: [omega, a left rotation in the view-2 frame; dt]), zero
+  // along the unobservable motions it lists (the scale for central-finite, beta, t3, t_par for central-infinite);
+  // has_covariance is false if it was not requested or could not be computed (covariance_message says why).
   bool has_covariance = false;
   std::string covariance_message;
   PoseCovariance covariance;
