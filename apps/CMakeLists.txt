@@ -5,5 +5,5 @@ install(TARGETS ncsfm_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(ncsfm_calibrate ncsfm_calibrate.cc)
 target_compile_options(ncsfm_calibrate PRIVATE -Wall -Wextra)
-target_link_libraries(ncsfm_calibrate PRIVATE ncsfm_twoview ncsfm_io gflags)
+target_link_libraries(ncsfm_calibrate PRIVATE ncsfm_twoview ncsfm_refine ncsfm_io gflags)
 install(TARGETS ncsfm_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

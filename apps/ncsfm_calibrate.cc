@@ -4,7 +4,9 @@
 //
 // Reads FILE (format 1, shared/RAYFILE.md), detects the camera class (or takes --camera_class),
 // estimates the relative pose robustly (LO-MSAC over the class's linear solver, then least squares on
-// the inliers), and writes RESULT.json atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
+// the inliers), refines it on the inliers (gold standard: pose + points, angular errors from each ray's
+// origin, with its covariance), re-decides the inliers under the refined pose, and writes RESULT.json
+// atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
 //
 // Exit codes: 0 success; 1 the data were read but no pose could be estimated (degenerate, too few
 // inliers or correspondences), with the reason on stderr; 2 bad input or usage (unreadable file,
@@ -23,6 +25,7 @@
 #include "ncsfm/io/ray_file.h"
 #include "ncsfm/io/result_json.h"
 #include "ncsfm/pose/angular_error.h"
+#include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 
 DEFINE_string(rays, "", "Ray-correspondence file (format 1, see RAYFILE.md). Required.");
@@ -31,6 +34,9 @@ DEFINE_string(camera_class, "auto",
               "Camera class: auto (detect from the rays), central, axial, x-slit or non-central (the family; "
               "finite or infinite centre / axis is still detected), or a detailed class such as axial-finite.");
 DEFINE_bool(ransac, true, "Robust estimation (LO-MSAC). false: linear least squares on all correspondences.");
+DEFINE_bool(refine, true,
+            "Refine the pose on the inliers: Ceres gold standard (pose + one point per correspondence, angular "
+            "errors from each ray's origin), with the pose covariance in the result.");
 DEFINE_double(threshold_deg, 0.25,
               "Inlier threshold: angular error in degrees measured from each ray's origin. 0.25 deg is about "
               "3.5 px at f = 800 px (3 sigma at 1 px noise per axis), suiting 1-2 px on common cameras.");
@@ -102,7 +108,8 @@ ncsfm::Status Estimate(const ncsfm::RayCorrespondences& data, std::optional<ncsf
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "relative pose of a generalised camera from ray correspondences\n"
-      "  ncsfm_calibrate --rays=FILE --out=RESULT.json [--camera_class=auto] [--ransac=true|false]\n"
+      "  ncsfm_calibrate --rays=FILE --out=RESULT.json [--camera_class=auto] [--ransac=true|false] "
+      "[--refine=true|false]\n"
       "Exit codes: 0 success, 1 no pose could be estimated, 2 bad input or usage.");
   gflags::SetVersionString(kVersion);
   gflags::ParseCommandLineFlags(&argc, &argv, true);
@@ -170,12 +177,52 @@ int main(int argc, char** argv) {
   const ncsfm::RelativePoseCandidate& best = *tv.best();
   ncsfm::Rigid3d pose = best.cam2_from_cam1;
 
-  std::vector<double> errors_rad = report.angular_errors_rad;
-  if (errors_rad.empty()) {
-    // Linear mode: the same angular errors as RANSAC's residual, under the chosen pose.
-    for (size_t i = 0; i < data.rays1.size(); ++i) {
-      errors_rad.push_back(ncsfm::AngularError(pose, data.rays1[i], data.rays2[i]));
+  // Angular error of every correspondence under a pose (orthographic cameras observe no depth: there
+  // the unsigned angular gap between the rays, as in RANSAC).
+  auto errors_under = [&](const ncsfm::Rigid3d& p) {
+    std::vector<double> e(data.rays1.size());
+    for (size_t i = 0; i < e.size(); ++i) {
+      e[i] = tv.camera_class == ncsfm::CameraClass::kCentralInfinite
+                 ? ncsfm::UnsignedAngularGap(p, data.rays1[i], data.rays2[i])
+                 : ncsfm::AngularError(p, data.rays1[i], data.rays2[i]);
     }
+    return e;
+  };
+  std::vector<char> inlier_mask = report.inlier_mask;
+  std::vector<double> errors_rad = errors_under(pose);
+  double refine_ms = 0.0;
+  std::string refine_message = "not refined";
+  std::optional<Eigen::Matrix<double, 6, 6>> covariance;
+  unsigned unobservable = best.unobservable;
+  if (FLAGS_refine) {
+    const auto refine_start = std::chrono::steady_clock::now();
+    std::vector<ncsfm::Ray> in1, in2;
+    for (size_t i = 0; i < inlier_mask.size(); ++i) {
+      if (!inlier_mask[i]) continue;
+      in1.push_back(data.rays1[i]);
+      in2.push_back(data.rays2[i]);
+    }
+    ncsfm::RefineOptions refine_options;
+    // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
+    refine_options.loss = ncsfm::RobustLossType::kHuber;
+    refine_options.loss_scale_rad = FLAGS_threshold_deg / kRadToDeg / 3.0;
+    ncsfm::RefineResult refined;
+    const ncsfm::Status rs =
+        ncsfm::RefineRelativePose(refine_options, in1, in2, tv.camera_class, pose, &refined);
+    if (rs.ok()) {
+      pose = refined.cam2_from_cam1;
+      unobservable |= refined.unobservable;
+      if (refined.has_covariance) covariance = refined.covariance.covariance;
+      refine_message = "refined (" + refined.termination_type + ", " + std::to_string(refined.num_iterations) +
+                       " iterations)";
+      // Inliers re-decided under the refined pose.
+      errors_rad = errors_under(pose);
+      for (size_t i = 0; i < inlier_mask.size(); ++i) inlier_mask[i] = errors_rad[i] < FLAGS_threshold_deg / kRadToDeg;
+    } else {
+      refine_message = "refinement failed, linear estimate kept: " + rs.message();
+      LOG(WARNING) << refine_message;
+    }
+    refine_ms = MillisecondsSince(refine_start);
   }
 
   ncsfm::CalibrationResult result;
@@ -183,8 +230,8 @@ int main(int argc, char** argv) {
   result.set_cam2_from_cam1(pose);
   result.num_correspondences = static_cast<int>(data.rays1.size());
   double sum_sq = 0.0;
-  for (size_t i = 0; i < report.inlier_mask.size(); ++i) {
-    if (!report.inlier_mask[i]) continue;
+  for (size_t i = 0; i < inlier_mask.size(); ++i) {
+    if (!inlier_mask[i]) continue;
     result.inliers.push_back(static_cast<int>(i));
     sum_sq += errors_rad[i] * errors_rad[i];
   }
@@ -192,7 +239,8 @@ int main(int argc, char** argv) {
   result.rms_angular_error_deg =
       result.num_inliers > 0 ? std::sqrt(sum_sq / result.num_inliers) * kRadToDeg : 0.0;
   result.translation_scale_observable = ncsfm::IsScaleObservable(tv.camera_class);
-  result.unobservable = UnobservableNames(best.unobservable);
+  result.unobservable = UnobservableNames(unobservable);
+  result.covariance = covariance;
   if (tv.essential.matrix.size() > 0 && tv.essential.matrix.allFinite()) result.reduced_essential = tv.essential.matrix;
   if (tv.camera_class == ncsfm::CameraClass::kXSlitFiniteFinite ||
       tv.camera_class == ncsfm::CameraClass::kXSlitFiniteInfinite) {
@@ -205,10 +253,12 @@ int main(int argc, char** argv) {
   }
   result.timings_ms["read"] = read_ms;
   result.timings_ms["estimate"] = estimate_ms;
+  result.timings_ms["refine"] = refine_ms;
   result.timings_ms["total"] = MillisecondsSince(start);
   result.version = kVersion;
-  result.message = FLAGS_ransac ? "robust estimate (" + std::to_string(report.num_trials) + " samples)"
-                                : "linear least-squares estimate";
+  result.message = (FLAGS_ransac ? "robust estimate (" + std::to_string(report.num_trials) + " samples)"
+                                 : std::string("linear least-squares estimate")) +
+                   ", " + refine_message;
   if (!ncsfm::WriteCalibrationResult(FLAGS_out, result, &error)) {
     std::fprintf(stderr, "ncsfm_calibrate: cannot write result: %s\n", error.c_str());
     return kExitBadInput;
@@ -228,7 +278,9 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   std::printf("RMS angular error over inliers: %.4f deg\n", result.rms_angular_error_deg);
-  std::printf("time: %.1f ms (read %.1f, estimate %.1f)\n", result.timings_ms["total"], read_ms, estimate_ms);
+  std::printf("%s\n", refine_message.c_str());
+  std::printf("time: %.1f ms (read %.1f, estimate %.1f, refine %.1f)\n", result.timings_ms["total"], read_ms,
+              estimate_ms, refine_ms);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 
@@ -29,7 +30,8 @@ class NcsfmLinear : public Method {
 
 class NcsfmRansac : public Method {
  public:
-  std::string name() const override { return "ncsfm_ransac"; }
+  explicit NcsfmRansac(bool refine) : refine_(refine) {}
+  std::string name() const override { return refine_ ? "ncsfm_refined" : "ncsfm_ransac"; }
   bool Solve(const Problem& problem, MethodOutput* output) const override {
     RobustRelativePoseOptions options;
     options.two_view.camera_class = problem.camera_class;
@@ -45,17 +47,38 @@ class NcsfmRansac : public Method {
       output->message = s.ToString();
       return false;
     }
-    output->cam2_from_cam1.assign(1, report.two_view.best()->cam2_from_cam1);
+    Rigid3d pose = report.two_view.best()->cam2_from_cam1;
     output->num_inliers = report.num_inliers;
+    if (refine_) {
+      std::vector<Ray> in1, in2;
+      for (size_t i = 0; i < report.inlier_mask.size(); ++i) {
+        if (!report.inlier_mask[i]) continue;
+        in1.push_back(problem.rays1[i]);
+        in2.push_back(problem.rays2[i]);
+      }
+      RefineOptions refine;
+      refine.loss = RobustLossType::kHuber;
+      refine.loss_scale_rad = problem.options.inlier_threshold_rad / 3.0;
+      refine.compute_covariance = false;
+      RefineResult refined;
+      if (RefineRelativePose(refine, in1, in2, problem.camera_class, pose, &refined).ok()) {
+        pose = refined.cam2_from_cam1;
+      }
+    }
+    output->cam2_from_cam1.assign(1, pose);
     return true;
   }
+
+ private:
+  bool refine_;
 };
 
 }  // namespace
 
 void AppendNcsfmMethods(std::vector<std::shared_ptr<const Method>>* methods) {
   methods->push_back(std::make_shared<NcsfmLinear>());
-  methods->push_back(std::make_shared<NcsfmRansac>());
+  methods->push_back(std::make_shared<NcsfmRansac>(false));
+  methods->push_back(std::make_shared<NcsfmRansac>(true));
 }
 
 }  // namespace bench

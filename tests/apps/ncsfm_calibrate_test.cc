@@ -49,9 +49,6 @@ void WriteText(const std::string& path, const std::string& text) {
 struct Case {
   const char* family;
   double outlier_ratio;
-  // The metric scale is observable but weakly (a small mirror is nearly central; issue 5 quotes a
-  // Cramer-Rao bound of 0.15 on |t| for |t| = 1 at 1 px): only the direction of t is checked.
-  bool weak_scale = false;
 };
 
 class CalibrateEndToEnd : public ::testing::TestWithParam<Case> {};
@@ -79,10 +76,7 @@ TEST_P(CalibrateEndToEnd, MatchesTheGroundTruth) {
   if (truth.camera_class_detail != "central-infinite") {  // orthographic: rotation only partly observable
     EXPECT_LT(rot_deg, 1.0) << cal.output;
   }
-  if (c.weak_scale) {
-    const double cos_dir = result.translation.normalized().dot(truth.translation.normalized());
-    EXPECT_GT(cos_dir, std::cos(5.0 * M_PI / 180.0)) << cal.output;
-  } else if (result.translation_scale_observable.value_or(false)) {
+  if (result.translation_scale_observable.value_or(false)) {
     EXPECT_LT((result.translation - truth.translation).norm(), 0.1 * truth.translation.norm()) << cal.output;
   }
   // Inliers: most true inliers found, few outliers accepted.
@@ -97,14 +91,14 @@ TEST_P(CalibrateEndToEnd, MatchesTheGroundTruth) {
   EXPECT_GE(recalled, 0.85 * truth.num_inliers);
   EXPECT_LE(false_inliers, 0.05 * truth.num_correspondences);
   EXPECT_NE(cal.output.find("class: " + truth.camera_class_detail), std::string::npos) << cal.output;
+  EXPECT_NE(cal.output.find("refined (CONVERGENCE"), std::string::npos) << cal.output;
+  EXPECT_TRUE(result.covariance.has_value());
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, CalibrateEndToEnd,
-                         // Not here yet: spherical_mirror. It is nearly central, and the linear 5x5 estimate is
-                         // poor on it (measured, seed 7, no outliers: rotation 0.5 deg but t 21 deg off in
-                         // direction; with 10% outliers RANSAC keeps 86 of 135 inliers). It needs the refinement
-                         // and small-sample solvers of issue 5.
-                         ::testing::Values(Case{"rig", 0.3}, Case{"stereo_bar", 0.3},
+                         // spherical_mirror is nearly central: the linear 5x5 estimate alone is poor on it
+                         // (seed 7, no outliers: t 21 deg off in direction); the refinement fixes it.
+                         ::testing::Values(Case{"rig", 0.3}, Case{"stereo_bar", 0.3}, Case{"spherical_mirror", 0.2},
                                            Case{"pinhole", 0.5}, Case{"orthographic", 0.5}, Case{"xslit", 0.3},
                                            Case{"pushbroom", 0.3}, Case{"axial_infinite", 0.3}),
                          [](const auto& info) { return std::string(info.param.family); });
