@@ -14,6 +14,7 @@
 #include <opengv/relative_pose/NoncentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
+#include "ncsfm/pose/linear_relative_pose.h"
 #include "ncsfm/pose/pose_from_axial_essential.h"
 #include "ncsfm/pose/pose_from_noncentral_essential.h"
 #include "ncsfm/solvers/essential_axial_16pt.h"
@@ -157,6 +158,59 @@ BENCHMARK(BM_AxialInfinite11pt_Qr)->Arg(11)->Arg(32)->Arg(64)->Arg(100)->Arg(200
 BENCHMARK(BM_AxialInfinite11pt_Normal)->Arg(11)->Arg(32)->Arg(64)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// Every class through the same path as the two-view entry point: the class's linear solver plus pose
+// extraction (pose/linear_relative_pose.h), on canonical-frame data of that class, 1 px noise.
+struct ClassInstance {
+  std::vector<PluckerLine> lines1, lines2;
+  CanonicalFrame frame;
+};
+
+std::vector<ClassInstance> MakeClassInstances(CameraClass camera_class, int n) {
+  std::vector<ClassInstance> out(kNumScenes);
+  for (int s = 0; s < kNumScenes; ++s) {
+    SyntheticSceneOptions options;
+    options.camera_class = camera_class;
+    options.num_correspondences = n;
+    options.noise_rad = kNoiseRad;
+    options.max_rotation_rad = 40.0 * M_PI / 180.0;
+    options.seed = 2000 + s;
+    const SyntheticScene scene = MakeSyntheticScene(options);
+    out[s].lines1 = scene.Lines1();
+    out[s].lines2 = scene.Lines2();
+    out[s].frame.camera_class = camera_class;
+    out[s].frame.w = scene.camera.W();
+    out[s].frame.y = scene.camera.Y();
+  }
+  return out;
+}
+
+void BM_LinearWithPose(benchmark::State& state, CameraClass camera_class) {
+  const int n = state.range(0) == 0 ? MinimalCorrespondences(camera_class) : static_cast<int>(state.range(0));
+  const std::vector<ClassInstance> instances = MakeClassInstances(camera_class, n);
+  int64_t k = 0, failures = 0;
+  ReducedEssential essential;
+  std::vector<RelativePoseCandidate> candidates;
+  for (auto _ : state) {
+    const ClassInstance& in = instances[k++ % kNumScenes];
+    const Status st = LinearRelativePoseInCanonicalFrames(camera_class, LinearRelativePoseOptions(), in.lines1,
+                                                          in.lines2, in.frame, in.frame, &essential, &candidates);
+    failures += !st.ok();
+    benchmark::DoNotOptimize(candidates.data());
+  }
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["N"] = n;
+}
+// Arg 0 = the class's minimal count.
+BENCHMARK_CAPTURE(BM_LinearWithPose, xslit_13pt, CameraClass::kXSlitFiniteFinite)
+    ->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LinearWithPose, xslit_infinite_10pt, CameraClass::kXSlitFiniteInfinite)
+    ->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LinearWithPose, central_8pt, CameraClass::kCentralFinite)
+    ->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LinearWithPose, central_infinite_4pt, CameraClass::kCentralInfinite)
+    ->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
 }  // namespace ncsfm
 
 BENCHMARK_MAIN();
