@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/testing/synthetic_scene.h"
+#include "ncsfm/util/random.h"
 
 namespace ncsfm {
 namespace {
@@ -100,6 +101,55 @@ TEST(CanonicalFrame, PerpendicularPushbroomHasWZero) {
   const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 1, 1));
   ASSERT_TRUE(CanonicalFrameXSlitInfinite(a, Eigen::Vector3d(0, -2, -2), &f));
   EXPECT_NEAR(f.w, 0.0, 1e-15);
+}
+
+// Regression (fuzz/classify_rays): with the infinite slit's normal n within ~1e-8 rad of the finite slit,
+// n - (n.z) z cancels and kept a component along z of relative size 1e-16 / |perp|, so the rotation was off
+// orthonormal by ~1e-8 and W came out with the wrong sign.
+TEST(CanonicalFrame, PushbroomWithNearlyParallelSlitsStaysOrthonormal) {
+  constexpr double kOrthonormalTol = 1e-13;
+  constexpr double kWTol = 1e-14;
+  for (int seed = 0; seed < 200; ++seed) {
+    Random rng(seed);
+    const Eigen::Vector3d z = rng.UnitVector3();
+    const Eigen::Vector3d w = z.cross(rng.UnitVector3()).normalized();
+    const double theta = std::pow(10.0, rng.Uniform(-11.0, -6.0));
+    const Eigen::Vector3d n = std::cos(theta) * z + std::sin(theta) * w;
+    const PluckerLine a = PluckerLine::FromPointAndDirection(rng.UniformVector3(-3.0, 3.0), z);
+    for (const double sign : {1.0, -1.0}) {
+      CanonicalFrame f;
+      ASSERT_TRUE(CanonicalFrameXSlitInfinite(a, sign * n, &f)) << "seed " << seed;
+      const Eigen::Matrix3d& r = f.canonical_from_local.rotation;
+      EXPECT_LE((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), kOrthonormalTol)
+          << "seed " << seed << ", angle " << theta;
+      EXPECT_LE(f.w, 0.0) << "seed " << seed;
+      EXPECT_NEAR(std::abs(f.w), std::tan(theta), kWTol) << "seed " << seed;
+    }
+  }
+}
+
+// Regression (fuzz/classify_rays): two finite slits a short distance apart. pB - pA then carries round-off
+// along slit A that is large relative to its length, and y = (pB - pA) / |pB - pA| was off orthogonal to
+// z by ~1e-8.
+TEST(CanonicalFrame, XSlitWithNearlyMeetingSlitsStaysOrthonormal) {
+  constexpr double kOrthonormalTol = 1e-13;
+  constexpr double kDistanceTol = 1e-12;
+  for (int seed = 0; seed < 200; ++seed) {
+    Random rng(seed);
+    const Eigen::Vector3d da = rng.UnitVector3();
+    const Eigen::Vector3d across = da.cross(rng.UnitVector3()).normalized();
+    const Eigen::Vector3d db = (rng.UnitVector3().cross(across)).normalized();  // ⟂ the common perpendicular
+    const double distance = std::pow(10.0, rng.Uniform(-7.5, -3.0));  // above the 1e-9 * scale "meet" cut
+    const Eigen::Vector3d pa = rng.UniformVector3(-2.0, 2.0);
+    const PluckerLine a = PluckerLine::FromPointAndDirection(pa + rng.Uniform(-3.0, 3.0) * da, da);
+    const PluckerLine b = PluckerLine::FromPointAndDirection(pa + distance * across + rng.Uniform(-3.0, 3.0) * db, db);
+    CanonicalFrame f;
+    ASSERT_TRUE(CanonicalFrameXSlit(a, b, &f)) << "seed " << seed;
+    const Eigen::Matrix3d& r = f.canonical_from_local.rotation;
+    EXPECT_LE((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), kOrthonormalTol)
+        << "seed " << seed << ", distance " << distance;
+    EXPECT_NEAR(f.y, distance, kDistanceTol) << "seed " << seed;
+  }
 }
 
 TEST(CanonicalFrame, RejectsGeometryOfNoClass) {

@@ -77,11 +77,15 @@ bool CanonicalFrameXSlit(const PluckerLine& slit_a, const PluckerLine& slit_b, C
   if (a.direction().cross(b.direction()).norm() < 1e-9) return false;  // parallel slits meet at infinity
   Eigen::Vector3d pa, pb;
   if (!ClosestPointsBetweenLines(a, b, &pa, &pb)) return false;
-  const double y_len = (pb - pa).norm();
+  const Eigen::Vector3d z = a.direction();
+  // pB - pA is ⟂ A in exact arithmetic; round-off in the feet leaves a component along z that is large
+  // relative to a short perpendicular (nearly meeting slits), so remove it to keep R orthonormal.
+  Eigen::Vector3d perpendicular = pb - pa;
+  perpendicular -= perpendicular.dot(z) * z;
+  const double y_len = perpendicular.norm();
   const double scale = 1.0 + pa.norm() + pb.norm();
   if (y_len <= 1e-9 * scale) return false;  // the slits meet
-  const Eigen::Vector3d z = a.direction();
-  const Eigen::Vector3d y = (pb - pa) / y_len;
+  const Eigen::Vector3d y = perpendicular / y_len;
   const Eigen::Vector3d x = y.cross(z);
   const Eigen::Matrix3d r = RowsToRotation(x, y, z);
   const Eigen::Vector3d db = r * b.direction();  // (X, ~0, Z)
@@ -104,15 +108,20 @@ bool CanonicalFrameXSlitInfinite(const PluckerLine& slit_a, const Eigen::Vector3
   Eigen::Vector3d nn = n.normalized();
   if (std::abs(nn.dot(z)) < 1e-9) return false;  // n ⟂ A: the slits meet
   if (nn.dot(z) < 0) nn = -nn;                   // fix the sign convention: n_c3 > 0
-  const Eigen::Vector3d perp = nn - nn.dot(z) * z;
-  const Eigen::Vector3d y = perp.norm() > 1e-12 ? Eigen::Vector3d(perp.normalized()) : z.unitOrthogonal();
+  // Near n ∥ A the subtraction cancels: perp keeps a component along z of relative size 1e-16 / |perp|,
+  // so project once more to keep y ⟂ z (and R orthonormal) to round-off.
+  Eigen::Vector3d perp = nn - nn.dot(z) * z;
+  perp -= perp.dot(z) * z;
+  const bool parallel = perp.norm() <= 1e-12;
+  const Eigen::Vector3d y = parallel ? z.unitOrthogonal() : Eigen::Vector3d(perp.normalized());
   const Eigen::Vector3d x = y.cross(z);
   const Eigen::Matrix3d r = RowsToRotation(x, y, z);
   const Eigen::Vector3d nc = r * nn;
   CanonicalFrame f;
   f.camera_class = CameraClass::kXSlitFiniteInfinite;
   f.canonical_from_local = Rigid3d(r, -r * a.ClosestPointToOrigin());
-  f.w = -nc.y() / nc.z();
+  // n_c2 = |perp| >= 0 by construction; in the parallel case y is arbitrary and W is 0.
+  f.w = parallel ? 0.0 : -std::abs(nc.y()) / nc.z();
   f.axis = a;
   f.second_axis = PluckerLine::AtInfinity(nn);
   *frame = f;
