@@ -219,6 +219,27 @@ TEST_P(ClassifyRaysClassTest, RayOverloadMatchesPluckerLines) {
   EXPECT_LT((from_rays.singular_values - from_lines.singular_values).norm(), 1e-12);
 }
 
+// Regression (fuzz/classify_rays): (s a, s b) is the same line for every s > 0, so the result must not depend
+// on s. Lines scaled by 1e160 (|a| overflows) were "all one line" (degenerate), lines scaled by 1e-160
+// (|a| underflows) violated "the Plücker constraint", and by 1e-200 they had "a zero direction".
+TEST_P(ClassifyRaysClassTest, LinesOfAnyScaleGiveTheSameResult) {
+  const SyntheticScene scene = Scene(GetParam(), 1e-3, 43);
+  RayClassification reference;
+  ASSERT_TRUE(ClassifyRays(scene.Lines1(), ClassifyOptions(), &reference).ok());
+  ASSERT_EQ(reference.camera_class, GetParam()) << reference.description;
+  for (const double s : {1e-300, 1e-200, 1e-160, 1e-8, 3.0, 1e8, 1e160, 1e250, 1e300, std::ldexp(1.0, -1000),
+                         std::ldexp(1.0, 1000)}) {
+    std::vector<PluckerLine> scaled;
+    for (const PluckerLine& line : scene.Lines1()) scaled.emplace_back(s * line.direction(), s * line.moment());
+    RayClassification result;
+    const Status status = ClassifyRays(scaled, ClassifyOptions(), &result);
+    ASSERT_TRUE(status.ok()) << "scale " << s << ": " << status.ToString();
+    EXPECT_EQ(result.camera_class, reference.camera_class) << "scale " << s << ": " << result.description;
+    EXPECT_LT((result.singular_values - reference.singular_values).norm(), kInvarianceTol) << "scale " << s;
+    EXPECT_NEAR(result.fit_residual, reference.fit_residual, kInvarianceTol) << "scale " << s;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllClasses, ClassifyRaysClassTest, ::testing::ValuesIn(kAllCameraClasses),
                          [](const ::testing::TestParamInfo<CameraClass>& info) { return ClassTestName(info.param); });
 

@@ -336,12 +336,19 @@ Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions&
   unit.d.resize(n);
   unit.m.resize(n);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d& a = rays[i].direction();
-    const Eigen::Vector3d& b = rays[i].moment();
     auto invalid = [&](const std::string& what) {
       return Fail(Status(StatusCode::kInvalidArgument, "ray " + std::to_string(i) + " " + what), result);
     };
-    if (!a.allFinite() || !b.allFinite()) return invalid("has a non-finite coordinate");
+    if (!rays[i].direction().allFinite() || !rays[i].moment().allFinite()) {
+      return invalid("has a non-finite coordinate");
+    }
+    // (s a, s b) is the same line for any s > 0: divide by the largest coordinate first, so that the norms
+    // below neither overflow (|a| ~ 1e160) nor underflow (|a| ~ 1e-160) for lines of any scale.
+    // (Dividing, not multiplying by 1 / largest, which overflows for a subnormal largest.)
+    const double largest = rays[i].coordinates().cwiseAbs().maxCoeff();
+    const double divisor = largest > 0.0 ? largest : 1.0;
+    const Eigen::Vector3d a = rays[i].direction() / divisor;
+    const Eigen::Vector3d b = rays[i].moment() / divisor;
     const double na = a.norm(), nb = b.norm();
     if (na == 0.0 || na < kMinDirectionRatio * nb) return invalid("has a zero direction");
     if (std::abs(a.dot(b)) > kPluckerTolerance * na * nb) {
