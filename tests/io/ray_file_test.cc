@@ -256,6 +256,14 @@ INSTANTIATE_TEST_SUITE_P(
                   "x-slit or non-central)"},
         ErrorCase{"KnownKeyTwice", std::string("# units: m\n# other: 1\n#units: m\n") + kRow,
                   "t.rays:3: metadata key 'units' given twice (first on line 1)"},
+        // Regression (fuzz/ray_file): a '\r' left in a metadata value (a line ending in "\r\r\n") was kept,
+        // and the writer then refused the value ("contains a line break"): read but not writable.
+        ErrorCase{"CarriageReturnInMetadataValue", std::string("# units: m\r\r\n") + kRow,
+                  "t.rays:1: metadata 'units': the value contains a carriage return 'm\\x0D' (lines end in \\n "
+                  "or \\r\\n)"},
+        ErrorCase{"CarriageReturnInsideUnknownValue", std::string("# note: a\rb\n") + kRow,
+                  "t.rays:1: metadata 'note': the value contains a carriage return 'a\\x0Db' (lines end in \\n "
+                  "or \\r\\n)"},
         ErrorCase{"StopsAtFirstError", std::string(kRow) + "0 0 0\n" + "nan\n",
                   "t.rays:2: expected 12 numbers, found 3"},
         ErrorCase{"CountAfterFieldErrors", "0 0 0 0 0 1 1 0 0 0 0 1 nan x\n", "t.rays:1: expected 12 numbers, found 14"},

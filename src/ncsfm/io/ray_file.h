@@ -24,7 +24,8 @@
 //    ("field 5 (d1y): not a finite number 'nan'", 'inf', '1e999');
 //  - a zero direction ("view 2 direction is zero"), or one whose squared length underflows or
 //    overflows a double, so that it cannot be normalised (e.g. (1e-200, 0, 0));
-//  - metadata `camera` not one of central, axial, x-slit, non-central; a known key given twice;
+//  - metadata `camera` not one of central, axial, x-slit, non-central; a known key given twice; a
+//    metadata value containing a carriage return other than the line end;
 //  - a line longer than 1 MiB; the file missing or unreadable; no data line at all
 //    ("no correspondences").
 // Messages are "<path>:<line>: <reason>" (1-based line number of the offending line, counting

@@ -231,6 +231,12 @@ class TableParser {
     std::string_view key_view, value_view;
     if (!SplitMetadata(text, &key_view, &value_view)) return true;
     std::string key(key_view), value(value_view);
+    // Only one '\r' before the '\n' is a line end. Another one (a file converted to CRLF twice: "\r\r\n")
+    // would stay in the value, where the writer cannot put it back ("contains a line break").
+    if (value.find('\r') != std::string::npos) {
+      return LineError("metadata '" + key + "': the value contains a carriage return " + QuoteForMessage(value) +
+                       " (lines end in \\n or \\r\\n)");
+    }
     if (IsKnownKey(schema_, key)) {
       for (const auto& [k, line] : known_key_lines_) {
         if (k == key) {

@@ -9,6 +9,8 @@
 //  - empty or blank (spaces and tabs only): ignored;
 //  - first non-blank character '#': before the first data line, a `# key: value` line is metadata
 //    (see io/file_metadata.h) and any other `#` line a comment; after it, every `#` line is a comment;
+//    a metadata value that still contains a '\r' (a line ending in "\r\r\n") is an error, since it could
+//    not be written back;
 //  - anything else is a data line of exactly schema.num_fields numbers.
 // Separators: a run of blanks (spaces, tabs), optionally containing ONE comma ("1 2", "1,2",
 // "1 ,\t2" are all two fields). Leading and trailing blanks are ignored. An empty field -- two commas
