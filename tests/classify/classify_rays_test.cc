@@ -423,6 +423,30 @@ TEST(ClassifyRays, IdenticalRaysAreDegenerate) {
   EXPECT_EQ(result.null_space_dimension, 5);
 }
 
+// Regression (fuzz/classify_rays): rays that are only two skew lines (any multiplicities) have a 4-D null
+// space; the pencil of two arbitrary null vectors then gave an arbitrary class (axial, x-slit, or
+// "two intersecting lines") instead of kDegenerate.
+TEST(ClassifyRays, TwoSkewLinesAreDegenerate) {
+  Random rng(11);
+  int classified = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const PluckerLine l1 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    const PluckerLine l2 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    ASSERT_GT(std::abs(IntersectionProduct(l1, l2)), 1e-3);  // skew
+    const int copies1 = 1 + static_cast<int>(rng.UniformInt(12));
+    std::vector<PluckerLine> lines;
+    for (int i = 0; i < 13; ++i) {
+      const double scale = std::pow(10.0, rng.Uniform(-3.0, 3.0));  // the same line at another scale
+      lines.emplace_back(scale * (i < copies1 ? l1 : l2).coordinates());
+    }
+    RayClassification result;
+    const Status status = ClassifyRays(lines, ClassifyOptions(), &result);
+    if (status.ok()) ++classified;
+    EXPECT_EQ(status.code(), StatusCode::kDegenerate) << "trial " << trial << ": " << result.description;
+  }
+  EXPECT_EQ(classified, 0);
+}
+
 TEST(ClassifyRays, CoplanarRaysAreDegenerate) {
   Random rng(4);
   const Eigen::Matrix3d r = rng.UniformRotation();

@@ -409,6 +409,16 @@ Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions&
     const Status degenerate = classifier.CheckDegenerate();
     if (!degenerate.ok()) return Fail(degenerate, result);
     if (classifier.TryCentral()) return Status::Ok();
+    if (k_sv >= 4) {
+      // The rays span only a 2-D space of line coordinates, and a 2-D span holds exactly two lines unless
+      // it is a planar pencil (coplanar, caught above): the rays are two skew lines, or narrow bundles about
+      // them. Any pair of lines meeting both fits them, so an axis or slits picked from the null space
+      // would be arbitrary.
+      return Fail(Status(StatusCode::kDegenerate,
+                         "the rays are (within tolerance) only two skew lines: every line meeting both meets them "
+                         "all (4-D null space), so they define no centre, axis or slit"),
+                  result);
+    }
   }
   bool complex_pair = false;
   if (k_sv >= 2) {

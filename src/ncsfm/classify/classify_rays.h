@@ -102,10 +102,10 @@ struct RayClassification {
 //  - kInvalidArgument: invalid options; a ray with a non-finite coordinate, a zero (or, relative to its
 //    moment, negligible) direction, or a broken Plücker constraint; the message names the ray's index;
 //  - kUnderdetermined: fewer than options.min_num_rays rays;
-//  - kDegenerate: all rays are (within tolerance) one line; lie in one plane (an EPI-like set: every
-//    line of the plane meets all of them, a 3-D null space like a central camera's but no centre),
-//    possibly also through one point or all parallel; or meet two intersecting lines (each ray passes
-//    through their common point or lies in their common plane).
+//  - kDegenerate: all rays are (within tolerance) one line; are only two skew lines (a 4-D null space);
+//    lie in one plane (an EPI-like set: every line of the plane meets all of them, a 3-D null space like
+//    a central camera's but no centre), possibly also through one point or all parallel; or meet two
+//    intersecting lines (each ray passes through their common point or lies in their common plane).
 // On failure *result is reset, except num_rays and, when they were computed, singular_values and a
 // description equal to the message.
 Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions& options,
