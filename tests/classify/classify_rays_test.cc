@@ -447,6 +447,21 @@ TEST(ClassifyRays, TwoSkewLinesAreDegenerate) {
   EXPECT_EQ(classified, 0);
 }
 
+// Regression (fuzz/classify_rays): a line through the origin to within a subnormal moment (b ~ 1e-317) was
+// rejected as violating the Plücker constraint ("|a.b| / (|a||b|) = inf"): the relative test has no bits
+// to work with there.
+TEST(ClassifyRays, SubnormalMomentIsALineThroughTheOrigin) {
+  std::vector<PluckerLine> lines = Scene(CameraClass::kCentralFinite, 0.0, 5, 20).Lines1();
+  RayClassification reference;
+  ASSERT_TRUE(ClassifyRays(lines, ClassifyOptions(), &reference).ok());
+  // The fuzzer's line: the moment is (a x p) for a point p ~ 1e-319 from the origin, rounded to subnormals.
+  lines.emplace_back(Eigen::Vector3d(-192, -128, -320), Eigen::Vector3d(-3.413527e-317, 5.120291e-317, 0));
+  RayClassification result;
+  const Status status = ClassifyRays(lines, ClassifyOptions(), &result);
+  EXPECT_NE(status.code(), StatusCode::kInvalidArgument) << status.ToString();
+  EXPECT_EQ(result.num_rays, 21);
+}
+
 TEST(ClassifyRays, CoplanarRaysAreDegenerate) {
   Random rng(4);
   const Eigen::Matrix3d r = rng.UniformRotation();

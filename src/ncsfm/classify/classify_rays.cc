@@ -23,6 +23,8 @@ using internal::PencilType;
 constexpr double kRoundoff = 1e-9;
 // |a.b| / (|a| |b|) accepted as a line; the moment is then projected onto a.b = 0.
 constexpr double kPluckerTolerance = 1e-6;
+// |b| (of a line scaled to largest coordinate 1) up to which the Plücker constraint is not tested.
+constexpr double kMinTestedMoment = 1e-290;
 // |a| / |b| below this is not a ray but (numerically) a line at infinity.
 constexpr double kMinDirectionRatio = 1e-12;
 // Eigenvalues of the closest-point system below this fraction of N: all rays are parallel in that
@@ -351,7 +353,10 @@ Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions&
     const Eigen::Vector3d b = rays[i].moment() / divisor;
     const double na = a.norm(), nb = b.norm();
     if (na == 0.0 || na < kMinDirectionRatio * nb) return invalid("has a zero direction");
-    if (std::abs(a.dot(b)) > kPluckerTolerance * na * nb) {
+    // A moment this small (the largest coordinate being 1) is subnormal or nearly: it has too few bits for
+    // a relative test, and the line passes through the origin to round-off. The projection below makes
+    // a.b = 0 either way.
+    if (nb > kMinTestedMoment && std::abs(a.dot(b)) > kPluckerTolerance * na * nb) {
       return invalid("violates the Plücker constraint a.b = 0 (|a.b| / (|a||b|) = " +
                      Format(std::abs(a.dot(b)) / (na * nb)) + ")");
     }
