@@ -219,6 +219,27 @@ TEST_P(ClassifyRaysClassTest, RayOverloadMatchesPluckerLines) {
   EXPECT_LT((from_rays.singular_values - from_lines.singular_values).norm(), 1e-12);
 }
 
+// Regression (fuzz/classify_rays): (s a, s b) is the same line for every s > 0, so the result must not depend
+// on s. Lines scaled by 1e160 (|a| overflows) were "all one line" (degenerate), lines scaled by 1e-160
+// (|a| underflows) violated "the Plücker constraint", and by 1e-200 they had "a zero direction".
+TEST_P(ClassifyRaysClassTest, LinesOfAnyScaleGiveTheSameResult) {
+  const SyntheticScene scene = Scene(GetParam(), 1e-3, 43);
+  RayClassification reference;
+  ASSERT_TRUE(ClassifyRays(scene.Lines1(), ClassifyOptions(), &reference).ok());
+  ASSERT_EQ(reference.camera_class, GetParam()) << reference.description;
+  for (const double s : {1e-300, 1e-200, 1e-160, 1e-8, 3.0, 1e8, 1e160, 1e250, 1e300, std::ldexp(1.0, -1000),
+                         std::ldexp(1.0, 1000)}) {
+    std::vector<PluckerLine> scaled;
+    for (const PluckerLine& line : scene.Lines1()) scaled.emplace_back(s * line.direction(), s * line.moment());
+    RayClassification result;
+    const Status status = ClassifyRays(scaled, ClassifyOptions(), &result);
+    ASSERT_TRUE(status.ok()) << "scale " << s << ": " << status.ToString();
+    EXPECT_EQ(result.camera_class, reference.camera_class) << "scale " << s << ": " << result.description;
+    EXPECT_LT((result.singular_values - reference.singular_values).norm(), kInvarianceTol) << "scale " << s;
+    EXPECT_NEAR(result.fit_residual, reference.fit_residual, kInvarianceTol) << "scale " << s;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllClasses, ClassifyRaysClassTest, ::testing::ValuesIn(kAllCameraClasses),
                          [](const ::testing::TestParamInfo<CameraClass>& info) { return ClassTestName(info.param); });
 
@@ -400,6 +421,45 @@ TEST(ClassifyRays, IdenticalRaysAreDegenerate) {
   EXPECT_EQ(status.code(), StatusCode::kDegenerate);
   EXPECT_THAT(status.message(), HasSubstr("are one line"));
   EXPECT_EQ(result.null_space_dimension, 5);
+}
+
+// Regression (fuzz/classify_rays): rays that are only two skew lines (any multiplicities) have a 4-D null
+// space; the pencil of two arbitrary null vectors then gave an arbitrary class (axial, x-slit, or
+// "two intersecting lines") instead of kDegenerate.
+TEST(ClassifyRays, TwoSkewLinesAreDegenerate) {
+  Random rng(11);
+  int classified = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const PluckerLine l1 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    const PluckerLine l2 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    ASSERT_GT(std::abs(IntersectionProduct(l1, l2)), 1e-3);  // skew
+    const int copies1 = 1 + static_cast<int>(rng.UniformInt(12));
+    std::vector<PluckerLine> lines;
+    for (int i = 0; i < 13; ++i) {
+      const double scale = std::pow(10.0, rng.Uniform(-3.0, 3.0));  // the same line at another scale
+      lines.emplace_back(scale * (i < copies1 ? l1 : l2).coordinates());
+    }
+    RayClassification result;
+    const Status status = ClassifyRays(lines, ClassifyOptions(), &result);
+    if (status.ok()) ++classified;
+    EXPECT_EQ(status.code(), StatusCode::kDegenerate) << "trial " << trial << ": " << result.description;
+  }
+  EXPECT_EQ(classified, 0);
+}
+
+// Regression (fuzz/classify_rays): a line through the origin to within a subnormal moment (b ~ 1e-317) was
+// rejected as violating the Plücker constraint ("|a.b| / (|a||b|) = inf"): the relative test has no bits
+// to work with there.
+TEST(ClassifyRays, SubnormalMomentIsALineThroughTheOrigin) {
+  std::vector<PluckerLine> lines = Scene(CameraClass::kCentralFinite, 0.0, 5, 20).Lines1();
+  RayClassification reference;
+  ASSERT_TRUE(ClassifyRays(lines, ClassifyOptions(), &reference).ok());
+  // The fuzzer's line: the moment is (a x p) for a point p ~ 1e-319 from the origin, rounded to subnormals.
+  lines.emplace_back(Eigen::Vector3d(-192, -128, -320), Eigen::Vector3d(-3.413527e-317, 5.120291e-317, 0));
+  RayClassification result;
+  const Status status = ClassifyRays(lines, ClassifyOptions(), &result);
+  EXPECT_NE(status.code(), StatusCode::kInvalidArgument) << status.ToString();
+  EXPECT_EQ(result.num_rays, 21);
 }
 
 TEST(ClassifyRays, CoplanarRaysAreDegenerate) {

@@ -23,6 +23,8 @@ using internal::PencilType;
 constexpr double kRoundoff = 1e-9;
 // |a.b| / (|a| |b|) accepted as a line; the moment is then projected onto a.b = 0.
 constexpr double kPluckerTolerance = 1e-6;
+// |b| (of a line scaled to largest coordinate 1) up to which the Plücker constraint is not tested.
+constexpr double kMinTestedMoment = 1e-290;
 // |a| / |b| below this is not a ray but (numerically) a line at infinity.
 constexpr double kMinDirectionRatio = 1e-12;
 // Eigenvalues of the closest-point system below this fraction of N: all rays are parallel in that
@@ -336,15 +338,25 @@ Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions&
   unit.d.resize(n);
   unit.m.resize(n);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d& a = rays[i].direction();
-    const Eigen::Vector3d& b = rays[i].moment();
     auto invalid = [&](const std::string& what) {
       return Fail(Status(StatusCode::kInvalidArgument, "ray " + std::to_string(i) + " " + what), result);
     };
-    if (!a.allFinite() || !b.allFinite()) return invalid("has a non-finite coordinate");
+    if (!rays[i].direction().allFinite() || !rays[i].moment().allFinite()) {
+      return invalid("has a non-finite coordinate");
+    }
+    // (s a, s b) is the same line for any s > 0: divide by the largest coordinate first, so that the norms
+    // below neither overflow (|a| ~ 1e160) nor underflow (|a| ~ 1e-160) for lines of any scale.
+    // (Dividing, not multiplying by 1 / largest, which overflows for a subnormal largest.)
+    const double largest = rays[i].coordinates().cwiseAbs().maxCoeff();
+    const double divisor = largest > 0.0 ? largest : 1.0;
+    const Eigen::Vector3d a = rays[i].direction() / divisor;
+    const Eigen::Vector3d b = rays[i].moment() / divisor;
     const double na = a.norm(), nb = b.norm();
     if (na == 0.0 || na < kMinDirectionRatio * nb) return invalid("has a zero direction");
-    if (std::abs(a.dot(b)) > kPluckerTolerance * na * nb) {
+    // A moment this small (the largest coordinate being 1) is subnormal or nearly: it has too few bits for
+    // a relative test, and the line passes through the origin to round-off. The projection below makes
+    // a.b = 0 either way.
+    if (nb > kMinTestedMoment && std::abs(a.dot(b)) > kPluckerTolerance * na * nb) {
       return invalid("violates the Plücker constraint a.b = 0 (|a.b| / (|a||b|) = " +
                      Format(std::abs(a.dot(b)) / (na * nb)) + ")");
     }
@@ -402,6 +414,16 @@ Status ClassifyRays(const std::vector<PluckerLine>& rays, const ClassifyOptions&
     const Status degenerate = classifier.CheckDegenerate();
     if (!degenerate.ok()) return Fail(degenerate, result);
     if (classifier.TryCentral()) return Status::Ok();
+    if (k_sv >= 4) {
+      // The rays span only a 2-D space of line coordinates, and a 2-D span holds exactly two lines unless
+      // it is a planar pencil (coplanar, caught above): the rays are two skew lines, or narrow bundles about
+      // them. Any pair of lines meeting both fits them, so an axis or slits picked from the null space
+      // would be arbitrary.
+      return Fail(Status(StatusCode::kDegenerate,
+                         "the rays are (within tolerance) only two skew lines: every line meeting both meets them "
+                         "all (4-D null space), so they define no centre, axis or slit"),
+                  result);
+    }
   }
   bool complex_pair = false;
   if (k_sv >= 2) {
