@@ -27,7 +27,10 @@ Status LinearRelativePoseInCanonicalFrames(CameraClass camera_class, const Linea
     case CameraClass::kAxialFinite:
     case CameraClass::kAxialInfinite: {
       LinearEssentialDiagnostics diagnostics;
-      const LinearEssentialOptions linear;
+      LinearEssentialOptions linear;
+      // The candidates are polished on the linear system's own algebraic error (O(u^3), independent of
+      // N): the plain recipes of MATH.md §4 read R from partial blocks and lose accuracy on short axes.
+      linear.compute_normal_matrix = true;
       int n = 0;
       if (camera_class == CameraClass::kNonCentral) {
         n = EssentialNoncentral17pt(lines1, lines2, linear, &solutions, &diagnostics);
@@ -45,6 +48,7 @@ Status LinearRelativePoseInCanonicalFrames(CameraClass camera_class, const Linea
       } else {
         PoseFromAxialInfiniteEssential(*essential, candidates);
       }
+      RefineCandidatesOnAlgebraicError(*essential, diagnostics.normal_matrix, candidates);
       break;
     }
     case CameraClass::kXSlitFiniteFinite:
