@@ -5,6 +5,7 @@ option(NCSFM_BUILD_TESTS "Build the unit tests" ON)
 option(NCSFM_BUILD_APPS "Build the command-line tools" ON)
 option(NCSFM_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(NCSFM_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NCSFM_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/README.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,9 +23,30 @@ if(NCSFM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${NCSFM_CCACHE})
 endif()
 
+# Under ASan, GCC defines __SANITIZE_ADDRESS__ and Eigen then stops trusting glibc's 16-byte aligned
+# malloc (Eigen/src/Core/util/Memory.h), switching aligned_malloc/aligned_free to its handmade
+# over-allocating versions. Prebuilt libraries that instantiate the same Eigen templates (libopengv,
+# libceres) use malloc/free, and the dynamic linker binds both to one copy: a bad free. ASan's malloc
+# does return 16-byte aligned blocks on x86-64 (its chunks and redzones are multiples of 16), so
+# restoring Eigen's default keeps the sanitized code ABI-compatible with those libraries.
+set(NCSFM_SANITIZER_DEFINES -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(NCSFM_ENABLE_SANITIZERS)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      ${NCSFM_SANITIZER_DEFINES})
   add_link_options(-fsanitize=address,undefined)
+endif()
+# Fuzzers: every library is instrumented for coverage (fuzzer-no-link) and sanitized; only the fuzz
+# targets link libFuzzer's main (fuzz/CMakeLists.txt).
+set(NCSFM_FUZZING OFF)
+if(NCSFM_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(NCSFM_FUZZING ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined ${NCSFM_SANITIZER_DEFINES})
+    add_link_options(-fsanitize=address,undefined)
+  else()
+    message(WARNING "NCSFM_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14); fuzz/ is skipped")
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -59,6 +81,9 @@ if(NCSFM_BUILD_TESTS)
 endif()
 if(NCSFM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(NCSFM_FUZZING)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- Install: headers, libraries and a CMake package (find_package(ncsfm CONFIG)).

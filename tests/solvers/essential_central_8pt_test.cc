@@ -325,7 +325,9 @@ SyntheticSceneOptions PinholeOptions(uint64_t seed) {
 // bytes (Memory.h: EIGEN_GLIBC_MALLOC_ALREADY_ALIGNED requires !__SANITIZE_ADDRESS__), so the Eigen
 // template code instantiated here (handmade_aligned_malloc) and the copy inside libopengv (std::free)
 // disagree on how to free the same (weak, interposed) JacobiSVD storage: ASan aborts with a bad free.
-#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer build defines EIGEN_MALLOC_ALREADY_ALIGNED=1 (top-level CMakeLists.txt), which removes the
+// mismatch; the skip remains for sanitized builds made without it.
+#if defined(__SANITIZE_ADDRESS__) && !EIGEN_MALLOC_ALREADY_ALIGNED
 #define NCSFM_SKIP_OPENGV_UNDER_ASAN() GTEST_SKIP() << "libopengv and Eigen under ASan disagree on aligned malloc"
 #else
 #define NCSFM_SKIP_OPENGV_UNDER_ASAN() static_cast<void>(0)
