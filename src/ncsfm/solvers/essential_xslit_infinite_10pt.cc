@@ -7,6 +7,7 @@
 
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/solvers/null_space.h"
+#include "ncsfm/solvers/unknown_layout.h"
 
 namespace ncsfm {
 namespace {
@@ -124,27 +125,11 @@ Eigen::Matrix4d XSlitFiniteInfiniteEssentialFromPose(const Rigid3d& cam2_from_ca
 }
 
 XSlitFiniteInfiniteUnknowns XSlitFiniteInfiniteUnknownsFromMatrix(const Eigen::Matrix4d& e) {
-  XSlitFiniteInfiniteUnknowns theta = XSlitFiniteInfiniteUnknowns::Zero();
-  XSlitFiniteInfiniteUnknowns count = XSlitFiniteInfiniteUnknowns::Zero();
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      const int k = kUnknownIndex[i][j];
-      if (k < 0) continue;
-      theta(k) += e(i, j);
-      count(k) += 1.0;
-    }
-  }
-  return theta.cwiseQuotient(count);
+  return internal::UnknownsFromMatrix<4, kXSlitFiniteInfiniteNumUnknowns>(e, kUnknownIndex);
 }
 
 Eigen::Matrix4d XSlitFiniteInfiniteMatrixFromUnknowns(const XSlitFiniteInfiniteUnknowns& theta) {
-  Eigen::Matrix4d e = Eigen::Matrix4d::Zero();
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      if (kUnknownIndex[i][j] >= 0) e(i, j) = theta(kUnknownIndex[i][j]);
-    }
-  }
-  return e;
+  return internal::MatrixFromUnknowns<4, kXSlitFiniteInfiniteNumUnknowns>(theta, kUnknownIndex);
 }
 
 int EssentialXSlitInfinite10pt(const std::vector<PluckerLine>& rays1, const std::vector<PluckerLine>& rays2,
