@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/camera/catadioptric_sphere.h"
+#include "ncsfm/classify/classify_rays.h"
 #include "ncsfm/camera/fisheye.h"
 #include "ncsfm/camera/generic_grid.h"
 #include "ncsfm/camera/glc.h"
@@ -282,6 +283,30 @@ TEST(CameraFile, FileErrorsNameTheFile) {
   ASSERT_TRUE(WriteFileAtomically(dir + "/grid_cam.grid", bytes.substr(0, 200), &error));
   EXPECT_FALSE(ReadCameraFile(path, &error));
   EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+}
+
+// Issue 4: every model's rays pass the class detector as the model's declared class (the declaration
+// comes from the model's own parameters, never from fitting).
+TEST(CameraModels, RaysPassTheClassDetectorAsDeclared) {
+  for (const auto& model : AllModels()) {
+    ASSERT_TRUE(model);
+    std::vector<Ray> rays;
+    const int steps = 15;
+    for (int i = 0; i < steps; ++i) {
+      for (int j = 0; j < steps; ++j) {
+        const Eigen::Vector2d pixel((model->width() - 1) * (i + 0.5) / steps, (model->height() - 1) * (j + 0.5) / steps);
+        Ray ray;
+        if (model->PixelToRay(pixel, &ray)) rays.push_back(ray);
+      }
+    }
+    ASSERT_GE(rays.size(), 20u) << model->model_name();
+    RayClassification detected;
+    const Status s = ClassifyRays(rays, ClassifyOptions(), &detected);
+    ASSERT_TRUE(s.ok()) << model->model_name() << ": " << s.ToString();
+    EXPECT_EQ(detected.camera_class, model->camera_class())
+        << model->model_name() << ": declared " << CameraClassName(model->camera_class()) << ", detected "
+        << CameraClassName(detected.camera_class) << " (" << detected.description << ")";
+  }
 }
 
 }  // namespace

@@ -185,6 +185,20 @@ TEST(GenericGrid, EveryClassStaysInClassAndRoundTrips) {
   EXPECT_EQ(classes.size(), 7u);
 }
 
+// A grid that declares no class gets the one its node rays show (computed once at creation).
+TEST(GenericGrid, UndeclaredClassIsComputedFromTheNodeRays) {
+  for (const auto& truth : OneModelPerClass()) {
+    ASSERT_TRUE(truth);
+    std::string error;
+    const auto grid = GenericGridModel::CreateWithDetectedClass(truth->width(), truth->height(),
+                                                                SampleGrid(*truth, 10.0), GenericGridOptions(),
+                                                                ClassifyOptions(), &error);
+    ASSERT_TRUE(grid) << truth->model_name() << ": " << error;
+    EXPECT_EQ(grid->camera_class(), truth->camera_class())
+        << truth->model_name() << ": detected " << CameraClassName(grid->camera_class());
+  }
+}
+
 TEST(GenericGrid, DeclaredClassMustFitTheRays) {
   const auto truth = Catadioptric();
   std::string error;

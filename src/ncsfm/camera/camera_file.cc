@@ -374,8 +374,12 @@ std::unique_ptr<CameraModel> ReadGenericGrid(const Json& p, const std::string& w
   RayGrid grid;
   std::string message;
   if (!ReadRayGridFile(path, &grid, &message)) return FailNull(error, Key(where, "grid_file") + ": " + message);
+  // No declared class: computed once from the node rays.
   std::unique_ptr<GenericGridModel> model =
-      GenericGridModel::Create(width, height, std::move(grid), declared, options, &message);
+      p.contains("camera_class")
+          ? GenericGridModel::Create(width, height, std::move(grid), declared, options, &message)
+          : GenericGridModel::CreateWithDetectedClass(width, height, std::move(grid), options, ClassifyOptions(),
+                                                      &message);
   if (!model) return FailNull(error, Key(where, message));
   return model;
 }

@@ -21,7 +21,8 @@ namespace ncsfm {
 //   rig:          cameras: [{"model", "params", "cam_from_rig": {"rotation": [[3] x 3], "translation": [3]}}],
 //                 [relative_tolerance (1e-9)]
 //   generic_grid: width, height, grid_file (ray-grid side file, ray_grid.h, relative to the JSON's directory),
-//                 [camera_class (CameraClassName; default "non-central") with its geometry:
+//                 [camera_class (CameraClassName; if absent, computed once from the node rays with ClassifyRays,
+//                 non-central if the detected geometry does not fit at class_tolerance) with its geometry:
 //                   central-finite: centre; central-infinite: direction; axial-finite: axis_point, axis_direction;
 //                   axial-infinite: axis_normal; x-slit-finite-finite: slit_a_point, slit_a_direction,
 //                   slit_b_point, slit_b_direction; x-slit-finite-infinite: slit_a_point, slit_a_direction,

@@ -83,6 +83,19 @@ bool GenericGridOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::unique_ptr<GenericGridModel> GenericGridModel::CreateWithDetectedClass(int width, int height, RayGrid grid,
+                                                                            const GenericGridOptions& options,
+                                                                            const ClassifyOptions& classify,
+                                                                            std::string* error) {
+  RayClassification detected;
+  if (grid.IsValid(nullptr) && ClassifyRays(grid.rays, classify, &detected).ok() &&
+      detected.camera_class != CameraClass::kNonCentral) {
+    std::unique_ptr<GenericGridModel> model = Create(width, height, grid, detected.frame, options, nullptr);
+    if (model) return model;
+  }
+  return Create(width, height, std::move(grid), CanonicalFrameNonCentral(), options, error);
+}
+
 std::unique_ptr<GenericGridModel> GenericGridModel::Create(int width, int height, RayGrid grid,
                                                            const CanonicalFrame& declared,
                                                            const GenericGridOptions& options, std::string* error) {

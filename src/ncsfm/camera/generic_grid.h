@@ -9,6 +9,7 @@
 
 #include "ncsfm/camera/camera_model.h"
 #include "ncsfm/camera/ray_grid.h"
+#include "ncsfm/classify/classify_rays.h"
 
 namespace ncsfm {
 
@@ -51,6 +52,12 @@ class GenericGridModel : public CameraModel {
  public:
   static std::unique_ptr<GenericGridModel> Create(int width, int height, RayGrid grid, const CanonicalFrame& declared,
                                                   const GenericGridOptions& options, std::string* error);
+  // For grids that declare no class: the class and its frame are computed once from the node rays
+  // (ClassifyRays with `classify`). If the detected class's geometry does not pass Create's check at
+  // options.class_tolerance, or the node rays are degenerate for the detector, the grid is non-central.
+  static std::unique_ptr<GenericGridModel> CreateWithDetectedClass(int width, int height, RayGrid grid,
+                                                                   const GenericGridOptions& options,
+                                                                   const ClassifyOptions& classify, std::string* error);
 
   const RayGrid& grid() const;
   const GenericGridOptions& options() const;
