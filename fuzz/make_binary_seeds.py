@@ -141,6 +141,29 @@ def main():
     write(classify, "meet_line_duplicates.bin", dup)
     write(classify, "free_min_rays_6.bin", classify_seed(FREE, 0, 6, 5, options=1 << 6))
     write(classify, "invalid_tolerance.bin", classify_seed(FREE, 0, 10, 6, options=6))
+    # Regressions of fixed findings (the unit tests in tests/classify/ are the real guards):
+    # lines of a central camera scaled by 2^530 ~ 3.5e159, whose |a| overflows: exactly the same lines;
+    write(classify, "regress_scale_2p530.bin",
+          classify_seed(THROUGH_POINT, PLUCKER | RESCALE, 12, 13, line_scale=2.0 ** 530))
+    # 9 copies of one line and 1 of another (two skew lines: degenerate, not axial);
+    two_lines = bytes([0, 0]) + Geometry(FREE).encode() + bytes([3]) + enc_vec((1, 2, 3)) + enc_vec((0.5, -1, 2))
+    two_lines += bytes([0, 0]) * 8 + bytes([3]) + enc_vec((-2, 1, 0)) + enc_vec((1, 1, -3))
+    write(classify, "regress_two_skew_lines.bin", two_lines)
+    # two finite slits 2e-8 apart with generic directions (the frame's y axis lost orthogonality);
+    u, v = (0.6, -0.48, 0.64), (-0.28, 0.96, 0.0)
+    w = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    wn = math.sqrt(sum(x * x for x in w))
+    p = (0.3, 0.7, -0.2)
+    q = tuple(p[i] + 2e-8 * w[i] / wn + 0.37 * v[i] for i in range(3))
+    rng = random.Random(14)
+    near = bytes([0, 0]) + Geometry(MEET_TWO_LINES, p, u, q, v).encode()
+    for _ in range(12):
+        near += bytes([STRUCTURE_OP]) + enc_vec(scene_point(rng)) + ray_through(MEET_TWO_LINES, rng)
+    write(classify, "regress_slits_nearly_meeting.bin", near)
+    # a line through the origin to within a subnormal moment, appended to a central camera's lines.
+    write(classify, "regress_subnormal_moment.bin",
+          classify_seed(THROUGH_POINT, PLUCKER | RAW_LINE, 12, 15,
+                        raw_line=((-192, -128, -320), (-3.413527e-317, 5.120291e-317, 0))))
     with_nan = classify_seed(THROUGH_POINT, 0, 10, 8)
     write(classify, "nan_point.bin", with_nan + bytes([STRUCTURE_OP]) + enc_vec((float("nan"), 0, 5)) + enc_double(1))
 
