@@ -153,23 +153,14 @@ int EssentialXSlit13pt(const std::vector<PluckerLine>& rays1, const std::vector<
   diag.conditioning_scale = s;
 
   // Design rows in the scaled frames, one per correspondence, each of unit-norm reduced rays.
-  const bool use_svd = n <= kMaxCorrespondencesForSvd;
-  Eigen::MatrixXd design;
-  NormalEquations normal(kNumUnknowns);
-  if (use_svd) design.resize(n, kNumUnknowns);
+  HomogeneousRows rows(n, kNumUnknowns, kMaxCorrespondencesForSvd);
   for (int i = 0; i < n; ++i) {
     Eigen::Vector4d r1 = reduced1[i], r2 = reduced2[i];
     r1(3) *= s;
     r2(3) *= s;
-    const XSlitFiniteFiniteUnknowns row = DesignRow(r1.normalized(), r2.normalized());
-    if (use_svd) {
-      design.row(i) = row.transpose();
-    } else {
-      normal.AddRow(row.transpose());
-    }
+    rows.SetRow(i, DesignRow(r1.normalized(), r2.normalized()));
   }
-  const HomogeneousSolution h = use_svd ? SolveHomogeneousFromDesign(design, kSvdNullityTolerance)
-                                        : SolveHomogeneous(normal, kNormalEquationsNullityTolerance);
+  const HomogeneousSolution h = rows.Solve(kSvdNullityTolerance, kNormalEquationsNullityTolerance);
   diag.nullity = h.nullity;
   diag.null_singular_value = h.singular_values(0);
   diag.next_singular_value = h.singular_values(1);

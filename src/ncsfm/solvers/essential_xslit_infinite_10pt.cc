@@ -173,21 +173,11 @@ int EssentialXSlitInfinite10pt(const std::vector<PluckerLine>& rays1, const std:
   diag.conditioning_scale = s;
   const Eigen::Matrix4d t1 = ConditioningMap(diag.shift1, s), t2 = ConditioningMap(diag.shift2, s);
 
-  const bool use_svd = n <= kMaxCorrespondencesForSvd;
-  Eigen::MatrixXd design;
-  NormalEquations normal(kNumUnknowns);
-  if (use_svd) design.resize(n, kNumUnknowns);
+  HomogeneousRows rows(n, kNumUnknowns, kMaxCorrespondencesForSvd);
   for (int i = 0; i < n; ++i) {
-    const XSlitFiniteInfiniteUnknowns row =
-        DesignRow((t1 * reduced1[i]).normalized(), (t2 * reduced2[i]).normalized());
-    if (use_svd) {
-      design.row(i) = row.transpose();
-    } else {
-      normal.AddRow(row.transpose());
-    }
+    rows.SetRow(i, DesignRow((t1 * reduced1[i]).normalized(), (t2 * reduced2[i]).normalized()));
   }
-  const HomogeneousSolution h = use_svd ? SolveHomogeneousFromDesign(design, kSvdNullityTolerance)
-                                        : SolveHomogeneous(normal, kNormalEquationsNullityTolerance);
+  const HomogeneousSolution h = rows.Solve(kSvdNullityTolerance, kNormalEquationsNullityTolerance);
   diag.nullity = h.nullity;
   diag.null_singular_value = h.singular_values(0);
   diag.next_singular_value = h.singular_values(1);

@@ -59,4 +59,10 @@ HomogeneousSolution SolveHomogeneousFromDesign(const Eigen::MatrixXd& design, do
   return s;
 }
 
+HomogeneousSolution HomogeneousRows::Solve(double svd_nullity_tolerance,
+                                           double normal_equations_nullity_tolerance) const {
+  return use_svd_ ? SolveHomogeneousFromDesign(design_, svd_nullity_tolerance)
+                  : SolveHomogeneous(normal_, normal_equations_nullity_tolerance);
+}
+
 }  // namespace ncsfm

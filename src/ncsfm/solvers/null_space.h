@@ -44,6 +44,32 @@ HomogeneousSolution SolveHomogeneous(const NormalEquations& normal, double nulli
 // Null vector from the design matrix itself (SVD): more accurate, memory O(N u). Use for small N.
 HomogeneousSolution SolveHomogeneousFromDesign(const Eigen::MatrixXd& design, double nullity_tolerance = 1e-9);
 
+// The rows of a homogeneous system A theta = 0, kept as the dense design matrix (exact SVD) when there
+// are at most max_rows_for_svd of them, and folded into the normal matrix otherwise (memory O(u^2)).
+// Solve() picks the matching solver and nullity tolerance.
+class HomogeneousRows {
+ public:
+  HomogeneousRows(int num_rows, int num_unknowns, int max_rows_for_svd)
+      : use_svd_(num_rows <= max_rows_for_svd), normal_(num_unknowns) {
+    if (use_svd_) design_.resize(num_rows, num_unknowns);
+  }
+  template <typename Derived>
+  void SetRow(int i, const Eigen::MatrixBase<Derived>& row) {
+    if (use_svd_) {
+      design_.row(i) = row.derived().transpose();
+    } else {
+      normal_.AddRow(row.derived().transpose());
+    }
+  }
+  bool uses_svd() const { return use_svd_; }
+  HomogeneousSolution Solve(double svd_nullity_tolerance, double normal_equations_nullity_tolerance) const;
+
+ private:
+  bool use_svd_;
+  Eigen::MatrixXd design_;
+  NormalEquations normal_;
+};
+
 }  // namespace ncsfm
 
 #endif  // NCSFM_SOLVERS_NULL_SPACE_H_
