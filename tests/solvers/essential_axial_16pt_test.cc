@@ -20,16 +20,11 @@ constexpr double kExactTranslationRel = 1e-9;
 // MATH.md §4 table, af at 1e-3 rad RMS (N = 100): medians 0.14 deg and |dt| 0.019.
 constexpr double kMathRotationMedianDeg = 0.14;
 constexpr double kMathTranslationMedian = 0.019;
+// Measured medians at that noise (200 trials): 0.067 deg / 0.0032.
 constexpr double kNoise1e3 = 1e-3 / M_SQRT2;
 
 SyntheticSceneOptions Options(int n, double noise, double max_rotation_rad, uint64_t seed) {
-  SyntheticSceneOptions o;
-  o.camera_class = kClass;
-  o.num_correspondences = n;
-  o.noise_rad = noise;
-  o.max_rotation_rad = max_rotation_rad;
-  o.seed = seed;
-  return o;
+  return test::SceneOptions(kClass, n, noise, max_rotation_rad, seed);
 }
 
 class Axial16ptExactTest : public ::testing::TestWithParam<int> {};
@@ -85,48 +80,13 @@ TEST(Axial16pt, OneBelowMinimalIsUnderdetermined) {
   EXPECT_EQ(d.num_unknowns, 17);
 }
 
-void NoisyMedians(double noise, double* rot_deg, double* dt) {
-  std::vector<double> r, t;
-  for (int seed = 0; seed < kTrials; ++seed) {
-    const test::Problem p = test::MakeProblem(Options(100, noise, 40 * kDeg, 1000 + seed), true);
-    const test::Outcome o = test::Solve(kClass, p);
-    ASSERT_EQ(o.num_solutions, 1) << o.diagnostics.status.ToString();
-    r.push_back(o.best.rotation_deg);
-    t.push_back(o.best.translation_abs);
-  }
-  *rot_deg = test::Median(r);
-  *dt = test::Median(t);
-}
-
 TEST(Axial16pt, NoiseAccuracyMatchesMathTableAndGrowsSmoothly) {
-  double r1, t1, r2, t2, r3, t3;
-  NoisyMedians(0.3 * kNoise1e3, &r1, &t1);
-  NoisyMedians(kNoise1e3, &r2, &t2);
-  NoisyMedians(3.0 * kNoise1e3, &r3, &t3);
-  EXPECT_LE(r2, kMathRotationMedianDeg);  // measured 0.067 deg
-  EXPECT_LE(t2, kMathTranslationMedian);  // measured 0.0032
-  EXPECT_GT(r2 / r1, 2.0);
-  EXPECT_LT(r2 / r1, 4.5);
-  EXPECT_GT(r3 / r2, 2.0);
-  EXPECT_LT(r3 / r2, 4.5);
-  EXPECT_GT(t2 / t1, 2.0);
-  EXPECT_LT(t3 / t2, 4.5);
+  test::ExpectMathTableAccuracyAndLinearGrowth(kClass, kNoise1e3, kTrials, kMathRotationMedianDeg,
+                                              kMathTranslationMedian);
 }
 
 TEST(Axial16pt, PlanarScenesWorkButAreWorseConditioned) {
-  std::vector<double> next_planar, next_general;
-  for (int seed = 0; seed < 50; ++seed) {
-    SyntheticSceneOptions o = Options(60, 0.0, M_PI, 500 + seed);
-    const test::Outcome general = test::Solve(kClass, test::MakeProblem(o, true));
-    o.planar_scene = true;
-    const test::Outcome planar = test::Solve(kClass, test::MakeProblem(o, true));
-    ASSERT_EQ(planar.num_solutions, 1) << planar.diagnostics.status.ToString();
-    EXPECT_LT(planar.best.rotation_deg, kExactRotationDeg) << "seed " << seed;
-    EXPECT_LT(planar.best.translation_rel, kExactTranslationRel) << "seed " << seed;
-    next_planar.push_back(planar.solutions[0].next_singular_value);
-    next_general.push_back(general.solutions[0].next_singular_value);
-  }
-  EXPECT_LT(test::Median(next_planar), 0.5 * test::Median(next_general));
+  test::ExpectPlanarScenesExactButWorseConditioned(kClass, kExactRotationDeg, kExactTranslationRel);
 }
 
 struct SubclassCase {

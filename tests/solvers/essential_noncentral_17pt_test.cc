@@ -24,16 +24,11 @@ constexpr double kExactTranslationRel = 1e-9;
 // MATH.md §4 table, n at 1e-3 rad RMS (N = 100): medians 0.069 deg and |dt| 0.0062.
 constexpr double kMathRotationMedianDeg = 0.069;
 constexpr double kMathTranslationMedian = 0.0062;
+// Measured medians at that noise (200 trials): 0.0355 deg / 0.0029.
 constexpr double kNoise1e3 = 1e-3 / M_SQRT2;  // per axis => 1e-3 rad RMS per ray
 
 SyntheticSceneOptions Options(int n, double noise, double max_rotation_rad, uint64_t seed) {
-  SyntheticSceneOptions o;
-  o.camera_class = kClass;
-  o.num_correspondences = n;
-  o.noise_rad = noise;
-  o.max_rotation_rad = max_rotation_rad;
-  o.seed = seed;
-  return o;
+  return test::SceneOptions(kClass, n, noise, max_rotation_rad, seed);
 }
 
 class Noncentral17ptExactTest : public ::testing::TestWithParam<int> {};
@@ -118,53 +113,13 @@ TEST(Noncentral17pt, InvalidInputIsRejected) {
   EXPECT_EQ(d.status.code(), StatusCode::kInvalidArgument);
 }
 
-// Median errors at N = 100, R up to 40 deg, |t| in [0.5, 1.5], for a per-axis noise level.
-void NoisyMedians(double noise, int trials, double* rot_deg, double* dt) {
-  std::vector<double> r, t;
-  for (int seed = 0; seed < trials; ++seed) {
-    const test::Problem p = test::MakeProblem(Options(100, noise, 40 * kDeg, 1000 + seed), true);
-    const test::Outcome o = test::Solve(kClass, p);
-    ASSERT_EQ(o.num_solutions, 1) << o.diagnostics.status.ToString();
-    r.push_back(o.best.rotation_deg);
-    t.push_back(o.best.translation_abs);
-  }
-  *rot_deg = test::Median(r);
-  *dt = test::Median(t);
-}
-
 TEST(Noncentral17pt, NoiseAccuracyMatchesMathTableAndGrowsSmoothly) {
-  double r1, t1, r2, t2, r3, t3;
-  NoisyMedians(0.3 * kNoise1e3, kTrials, &r1, &t1);
-  NoisyMedians(kNoise1e3, kTrials, &r2, &t2);
-  NoisyMedians(3.0 * kNoise1e3, kTrials, &r3, &t3);
-  // Measured: 0.0355 deg / 0.0029 at 1e-3 rad.
-  EXPECT_LE(r2, kMathRotationMedianDeg);
-  EXPECT_LE(t2, kMathTranslationMedian);
-  // A linear estimator: the error scales with the noise (factor 3 here, within 2..4.5).
-  EXPECT_GT(r2 / r1, 2.0);
-  EXPECT_LT(r2 / r1, 4.5);
-  EXPECT_GT(r3 / r2, 2.0);
-  EXPECT_LT(r3 / r2, 4.5);
-  EXPECT_GT(t2 / t1, 2.0);
-  EXPECT_LT(t3 / t2, 4.5);
+  test::ExpectMathTableAccuracyAndLinearGrowth(kClass, kNoise1e3, kTrials, kMathRotationMedianDeg,
+                                              kMathTranslationMedian);
 }
 
 TEST(Noncentral17pt, PlanarScenesWorkButAreWorseConditioned) {
-  std::vector<double> next_planar, next_general;
-  for (int seed = 0; seed < 50; ++seed) {
-    SyntheticSceneOptions o = Options(60, 0.0, M_PI, 500 + seed);
-    const test::Outcome general = test::Solve(kClass, test::MakeProblem(o, true));
-    o.planar_scene = true;
-    const test::Problem p = test::MakeProblem(o, true);
-    const test::Outcome planar = test::Solve(kClass, p);
-    ASSERT_EQ(planar.num_solutions, 1) << planar.diagnostics.status.ToString();
-    EXPECT_LT(planar.best.rotation_deg, kExactRotationDeg) << "seed " << seed;
-    EXPECT_LT(planar.best.translation_rel, kExactTranslationRel) << "seed " << seed;
-    next_planar.push_back(planar.solutions[0].next_singular_value);
-    next_general.push_back(general.solutions[0].next_singular_value);
-  }
-  // MATH.md §5: about 10x worse conditioning on planar scenes.
-  EXPECT_LT(test::Median(next_planar), 0.5 * test::Median(next_general));
+  test::ExpectPlanarScenesExactButWorseConditioned(kClass, kExactRotationDeg, kExactTranslationRel);
 }
 
 // MATH.md §3: nullity of the 6x6 system on data of each special class (canonical and moved frames).

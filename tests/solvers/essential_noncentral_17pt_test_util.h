@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 #include <opengv/relative_pose/NoncentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
@@ -139,6 +140,72 @@ inline double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// Scene options of the tests: `n` correspondences of class c, per-axis noise (radians), rotations up to
+// max_rotation_rad.
+inline SyntheticSceneOptions SceneOptions(CameraClass c, int n, double noise, double max_rotation_rad,
+                                          uint64_t seed) {
+  SyntheticSceneOptions o;
+  o.camera_class = c;
+  o.num_correspondences = n;
+  o.noise_rad = noise;
+  o.max_rotation_rad = max_rotation_rad;
+  o.seed = seed;
+  return o;
+}
+
+// Median rotation (deg) and |dt| errors of class c's solver over `trials` scenes at N = 100, R up to
+// 40 deg, moved canonical frames, for a per-axis noise level.
+inline void NoisyMedians(CameraClass c, double noise, int trials, double* rot_deg, double* dt) {
+  std::vector<double> r, t;
+  for (int seed = 0; seed < trials; ++seed) {
+    const Problem p = MakeProblem(SceneOptions(c, 100, noise, 40 * kDeg, 1000 + seed), true);
+    const Outcome o = Solve(c, p);
+    ASSERT_EQ(o.num_solutions, 1) << o.diagnostics.status.ToString();
+    r.push_back(o.best.rotation_deg);
+    t.push_back(o.best.translation_abs);
+  }
+  *rot_deg = Median(r);
+  *dt = Median(t);
+}
+
+// The noise test of a linear estimator: at `noise_1e3` (1e-3 rad RMS per ray) the medians stay within
+// MATH.md §4's bounds, and the error scales with the noise (factor 3 between levels, within 2..4.5).
+inline void ExpectMathTableAccuracyAndLinearGrowth(CameraClass c, double noise_1e3, int trials,
+                                                   double max_rotation_median_deg, double max_translation_median) {
+  double r1, t1, r2, t2, r3, t3;
+  NoisyMedians(c, 0.3 * noise_1e3, trials, &r1, &t1);
+  NoisyMedians(c, noise_1e3, trials, &r2, &t2);
+  NoisyMedians(c, 3.0 * noise_1e3, trials, &r3, &t3);
+  EXPECT_LE(r2, max_rotation_median_deg);
+  EXPECT_LE(t2, max_translation_median);
+  EXPECT_GT(r2 / r1, 2.0);
+  EXPECT_LT(r2 / r1, 4.5);
+  EXPECT_GT(r3 / r2, 2.0);
+  EXPECT_LT(r3 / r2, 4.5);
+  EXPECT_GT(t2 / t1, 2.0);
+  EXPECT_LT(t3 / t2, 4.5);
+}
+
+// Planar scenes (50 seeds, N = 60, noiseless): still exact, but the null vector stands out less than on
+// general scenes (MATH.md §5: about 10x worse conditioning).
+inline void ExpectPlanarScenesExactButWorseConditioned(CameraClass c, double exact_rotation_deg,
+                                                       double exact_translation_rel) {
+  std::vector<double> next_planar, next_general;
+  for (int seed = 0; seed < 50; ++seed) {
+    SyntheticSceneOptions o = SceneOptions(c, 60, 0.0, M_PI, 500 + seed);
+    const Outcome general = Solve(c, MakeProblem(o, true));
+    o.planar_scene = true;
+    const Outcome planar = Solve(c, MakeProblem(o, true));
+    ASSERT_EQ(planar.num_solutions, 1) << planar.diagnostics.status.ToString();
+    ASSERT_EQ(general.num_solutions, 1) << general.diagnostics.status.ToString();
+    EXPECT_LT(planar.best.rotation_deg, exact_rotation_deg) << "seed " << seed;
+    EXPECT_LT(planar.best.translation_rel, exact_translation_rel) << "seed " << seed;
+    next_planar.push_back(planar.solutions[0].next_singular_value);
+    next_general.push_back(general.solutions[0].next_singular_value);
+  }
+  EXPECT_LT(Median(next_planar), 0.5 * Median(next_general));
 }
 
 // OpenGV's linear 17-point method on the same rays: one OpenGV "camera" per ray (its origin, identity
