@@ -1,20 +1,28 @@
-// ncsfm_calibrate: relative pose of a generalised camera from a ray-correspondence file.
+// ncsfm_calibrate: relative pose of a generalised camera from ray correspondences.
 //
 //   ncsfm_calibrate --rays=FILE --out=RESULT.json
+//   ncsfm_calibrate --matches=FILE --camera1=CAM.json [--camera2=CAM.json] --out=RESULT.json
 //
-// Reads FILE (format 1, shared/RAYFILE.md), detects the camera class (or takes --camera_class),
-// estimates the relative pose robustly (LO-MSAC over the class's linear solver, then least squares on
-// the inliers), refines it on the inliers (gold standard: pose + points, angular errors from each ray's
-// origin, with its covariance), re-decides the inliers under the refined pose, and writes RESULT.json
-// atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
+// Reads the correspondences (a ray file, format 1 of shared/RAYFILE.md, or pixel matches through camera
+// files: apps/calibrate_input.h), detects the camera class (or takes --camera_class), estimates the relative
+// pose robustly (LO-MSAC over the class's linear solver, then least squares on the inliers), refines it on the
+// inliers (Ceres: gold standard, pose + points, angular errors from each ray's origin, or pose-only Sampson
+// errors for large inlier sets, with its covariance), re-decides the inliers under the refined pose, and
+// writes RESULT.json atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
+//
+// Large inputs: RANSAC runs on a seeded random subsample of --ransac_subsample correspondences (the class is
+// detected there too); every correspondence is then scored under that pose, and the refinement uses every
+// inlier. So the time is O(subsample x samples + N x refinement iterations) and the memory O(N).
 //
 // Exit codes: 0 success; 1 the data were read but no pose could be estimated (degenerate, too few
 // inliers or correspondences), with the reason on stderr; 2 bad input or usage (unreadable file,
-// format error as file:line: reason, bad flag value). On a non-zero exit no result file is written and
-// an existing one is left untouched.
+// format error as file:line: reason, bad camera file, bad flag value). On a non-zero exit no result file
+// is written and an existing one is left untouched.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,25 +30,42 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
-#include "ncsfm/io/ray_file.h"
+#include "apps/calibrate_input.h"
 #include "ncsfm/io/result_json.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
+#include "ncsfm/util/random.h"
 
-DEFINE_string(rays, "", "Ray-correspondence file (format 1, see RAYFILE.md). Required.");
-DEFINE_string(out, "", "Result JSON to write (atomically). Required.");
+DEFINE_string(rays, "", "Input: ray-correspondence file (format 1, see RAYFILE.md). Give --rays or --matches.");
+DEFINE_string(matches, "",
+              "Input: pixel-match file, 'x1 y1 x2 y2' per line (io/match_file.h), turned into rays by the camera "
+              "files --camera1 / --camera2. Every pixel must lie in its camera's image and have a ray there, "
+              "else the input is refused (exit 2, file:line). Give --rays or --matches.");
+DEFINE_string(camera1, "", "With --matches: camera file (JSON, camera/camera_file.h) of view 1. Required there.");
+DEFINE_string(camera2, "", "With --matches: camera file of view 2 (default: --camera1, the same camera).");
+DEFINE_string(out, "", "Result JSON to write (atomically; untouched on failure). Required.");
 DEFINE_string(camera_class, "auto",
               "Camera class: auto (detect from the rays), central, axial, x-slit or non-central (the family; "
               "finite or infinite centre / axis is still detected), or a detailed class such as axial-finite.");
 DEFINE_bool(ransac, true, "Robust estimation (LO-MSAC). false: linear least squares on all correspondences.");
+DEFINE_int32(ransac_subsample, 20000,
+             "RANSAC (and class detection) on a seeded random subsample of this many correspondences when there "
+             "are more; all of them are then scored and refined. 0: always use every correspondence.");
 DEFINE_bool(refine, true,
-            "Refine the pose on the inliers: Ceres gold standard (pose + one point per correspondence, angular "
-            "errors from each ray's origin), with the pose covariance in the result.");
+            "Refine the pose on the inliers (Ceres, Huber loss at threshold / 3), with the pose covariance in the "
+            "result.");
+DEFINE_string(refine_mode, "auto",
+              "Refinement cost: gold_standard (pose + one point per correspondence, angular errors from each ray's "
+              "origin: maximum likelihood), sampson (pose only, first-order angular errors: as accurate to first "
+              "order, several times faster and smaller), or auto (gold_standard up to --gold_standard_max_inliers "
+              "inliers, sampson beyond).");
+DEFINE_int32(gold_standard_max_inliers, 100000, "With --refine_mode=auto: the largest inlier count refined by the "
+             "gold standard.");
 DEFINE_double(threshold_deg, 0.25,
               "Inlier threshold: angular error in degrees measured from each ray's origin. 0.25 deg is about "
               "3.5 px at f = 800 px (3 sigma at 1 px noise per axis), suiting 1-2 px on common cameras.");
-DEFINE_uint64(seed, 0, "Seed of the RANSAC sampler (fixed default: runs are reproducible).");
+DEFINE_uint64(seed, 0, "Seed of the RANSAC sampler and the subsample (fixed default: runs are reproducible).");
 DEFINE_int32(max_iterations, 100000, "Maximum number of RANSAC samples.");
 
 namespace {
@@ -48,13 +73,13 @@ namespace {
 constexpr int kExitNoPose = 1;
 constexpr int kExitBadInput = 2;
 constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr const char* kVersion = "ncsfm_calibrate 0.1.0";
+constexpr const char* kVersion = "ncsfm_calibrate 0.2.0";
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The classes a --camera_class value allows, most specific first; empty optional = detect.
+// The classes a --camera_class value allows, most specific first; empty = detect.
 bool ParseClassFlag(const std::string& value, std::vector<ncsfm::CameraClass>* classes) {
   using ncsfm::CameraClass;
   classes->clear();
@@ -86,30 +111,49 @@ std::vector<std::string> UnobservableNames(unsigned flags) {
 }
 
 // Runs the estimation for one class choice (or detection when `forced` is empty).
-ncsfm::Status Estimate(const ncsfm::RayCorrespondences& data, std::optional<ncsfm::CameraClass> forced,
-                       ncsfm::RobustRelativePoseReport* report) {
+ncsfm::Status Estimate(const std::vector<ncsfm::Ray>& rays1, const std::vector<ncsfm::Ray>& rays2,
+                       std::optional<ncsfm::CameraClass> forced, ncsfm::RobustRelativePoseReport* report) {
   ncsfm::RobustRelativePoseOptions options;
   options.two_view.camera_class = forced;
   options.ransac.max_error = FLAGS_threshold_deg / kRadToDeg;
   options.ransac.random_seed = FLAGS_seed;
   options.ransac.max_iterations = FLAGS_max_iterations;
-  if (FLAGS_ransac) return ncsfm::EstimateRelativePoseRobust(options, data.rays1, data.rays2, report);
+  if (FLAGS_ransac) return ncsfm::EstimateRelativePoseRobust(options, rays1, rays2, report);
   // Linear least squares on everything; every correspondence counts as an inlier.
   *report = ncsfm::RobustRelativePoseReport();
-  const ncsfm::Status s = ncsfm::EstimateRelativePose(options.two_view, data.rays1, data.rays2, &report->two_view);
+  const ncsfm::Status s = ncsfm::EstimateRelativePose(options.two_view, rays1, rays2, &report->two_view);
   if (!s.ok()) return s;
-  report->inlier_mask.assign(data.rays1.size(), 1);
-  report->num_inliers = static_cast<int>(data.rays1.size());
+  report->inlier_mask.assign(rays1.size(), 1);
+  report->num_inliers = static_cast<int>(rays1.size());
   return s;
+}
+
+// A seeded uniform subsample of m of the n indices (partial Fisher-Yates), in increasing order.
+std::vector<int> Subsample(int n, int m, uint64_t seed) {
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  ncsfm::Random rng(seed);
+  for (int i = 0; i < m; ++i) std::swap(all[i], all[i + static_cast<int>(rng.UniformInt(n - i))]);
+  all.resize(m);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+void LogClassification(const char* view, const ncsfm::RayClassification& c) {
+  VLOG(1) << view << ": " << ncsfm::CameraClassName(c.camera_class) << ", null space dimension "
+          << c.null_space_dimension << ", singular values (RMS per ray) " << c.singular_values.transpose()
+          << ", fit residual " << c.fit_residual;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
-      "relative pose of a generalised camera from ray correspondences\n"
-      "  ncsfm_calibrate --rays=FILE --out=RESULT.json [--camera_class=auto] [--ransac=true|false] "
-      "[--refine=true|false]\n"
+      "relative pose of a generalised camera from ray correspondences or pixel matches\n"
+      "  ncsfm_calibrate --rays=FILE --out=RESULT.json [flags]\n"
+      "  ncsfm_calibrate --matches=FILE --camera1=CAM.json [--camera2=CAM.json] --out=RESULT.json [flags]\n"
+      "Writes RESULT.json (shared/RAYFILE.md: class, cam2_from_cam1 with X2 = R X1 + t, inliers, RMS angular\n"
+      "error, covariance, timings) and a short summary on stdout; --v=1 logs each stage on stderr.\n"
       "Exit codes: 0 success, 1 no pose could be estimated, 2 bad input or usage.");
   gflags::SetVersionString(kVersion);
   gflags::ParseCommandLineFlags(&argc, &argv, true);
@@ -122,7 +166,13 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   };
   if (argc > 1) return usage_error(std::string("unexpected argument '") + argv[1] + "'");
-  if (FLAGS_rays.empty()) return usage_error("--rays=FILE is required (see --help)");
+  if (FLAGS_rays.empty() == FLAGS_matches.empty()) {
+    return usage_error("give exactly one input: --rays=FILE or --matches=FILE --camera1=CAM.json (see --help)");
+  }
+  if (!FLAGS_matches.empty() && FLAGS_camera1.empty()) return usage_error("--matches needs --camera1=CAM.json");
+  if (FLAGS_matches.empty() && !(FLAGS_camera1.empty() && FLAGS_camera2.empty())) {
+    return usage_error("--camera1 / --camera2 apply to --matches only");
+  }
   if (FLAGS_out.empty()) return usage_error("--out=RESULT.json is required");
   std::vector<ncsfm::CameraClass> classes;
   if (!ParseClassFlag(FLAGS_camera_class, &classes)) {
@@ -133,63 +183,111 @@ int main(int argc, char** argv) {
     return usage_error("--threshold_deg must be in (0, 90)");
   }
   if (FLAGS_max_iterations < 1) return usage_error("--max_iterations must be >= 1");
+  if (FLAGS_ransac_subsample < 0) return usage_error("--ransac_subsample must be >= 0");
+  if (FLAGS_refine_mode != "auto" && FLAGS_refine_mode != "gold_standard" && FLAGS_refine_mode != "sampson") {
+    return usage_error("--refine_mode must be auto, gold_standard or sampson, got '" + FLAGS_refine_mode + "'");
+  }
+  if (FLAGS_gold_standard_max_inliers < 0) return usage_error("--gold_standard_max_inliers must be >= 0");
 
-  ncsfm::RayCorrespondences data;
+  const std::string& input_name = FLAGS_rays.empty() ? FLAGS_matches : FLAGS_rays;
+  ncsfm::internal::CalibrationInput data;
   std::string error;
-  if (!ncsfm::ReadRayFile(FLAGS_rays, &data, &error)) {
+  const bool read_ok = FLAGS_rays.empty()
+                           ? ncsfm::internal::LoadMatchInput(FLAGS_matches, FLAGS_camera1, FLAGS_camera2, &data, &error)
+                           : ncsfm::internal::LoadRayInput(FLAGS_rays, &data, &error);
+  if (!read_ok) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return kExitBadInput;
   }
   const double read_ms = MillisecondsSince(start);
-  VLOG(1) << "read " << data.rays1.size() << " correspondences from " << FLAGS_rays
-          << (data.camera_hint() ? " (file hint: " + *data.camera_hint() + ")" : std::string());
+  const int n = static_cast<int>(data.rays1.size());
+  VLOG(1) << "read " << n << " correspondences from " << data.description
+          << (data.camera_hint ? " (class hint: " + *data.camera_hint + ")" : std::string()) << " in " << read_ms
+          << " ms";
 
-  // Too few rays to detect the class: the file's "# camera:" hint, if any, names it instead.
+  // Too few rays to detect the class: the input's hint, if any, names it instead.
   const int min_rays_to_detect = ncsfm::ClassifyOptions().min_num_rays;
-  if (classes.empty() && static_cast<int>(data.rays1.size()) < min_rays_to_detect) {
-    if (data.camera_hint() && ParseClassFlag(*data.camera_hint(), &classes) && !classes.empty()) {
-      VLOG(1) << "too few rays to detect the class; using the file's hint " << *data.camera_hint();
+  if (classes.empty() && n < min_rays_to_detect) {
+    if (data.camera_hint && ParseClassFlag(*data.camera_hint, &classes) && !classes.empty()) {
+      VLOG(1) << "too few rays to detect the class; using the input's hint " << *data.camera_hint;
     } else {
       std::fprintf(stderr,
                    "ncsfm_calibrate: %s: no pose: too few correspondences to detect the camera class (needs %d, "
-                   "got %zu; or give --camera_class)\n",
-                   FLAGS_rays.c_str(), min_rays_to_detect, data.rays1.size());
+                   "got %d; or give --camera_class)\n",
+                   input_name.c_str(), min_rays_to_detect, n);
       return kExitNoPose;
     }
   }
+
+  // RANSAC (and detection) on a subsample of a large input.
+  const bool subsampled = FLAGS_ransac && FLAGS_ransac_subsample > 0 && n > FLAGS_ransac_subsample;
+  std::vector<ncsfm::Ray> sub1, sub2;
+  if (subsampled) {
+    for (int i : Subsample(n, FLAGS_ransac_subsample, FLAGS_seed)) {
+      sub1.push_back(data.rays1[i]);
+      sub2.push_back(data.rays2[i]);
+    }
+    VLOG(1) << "RANSAC on a random subsample of " << sub1.size() << " of " << n << " correspondences";
+  }
+  const std::vector<ncsfm::Ray>& est1 = subsampled ? sub1 : data.rays1;
+  const std::vector<ncsfm::Ray>& est2 = subsampled ? sub2 : data.rays2;
   const auto estimate_start = std::chrono::steady_clock::now();
   ncsfm::RobustRelativePoseReport report;
   ncsfm::Status status;
   if (classes.empty()) {
-    status = Estimate(data, std::nullopt, &report);
+    status = Estimate(est1, est2, std::nullopt, &report);
   } else {
     for (ncsfm::CameraClass c : classes) {
-      status = Estimate(data, c, &report);
+      status = Estimate(est1, est2, c, &report);
+      VLOG(1) << "class " << ncsfm::CameraClassName(c) << ": " << status.ToString();
       if (status.ok() || status.code() == ncsfm::StatusCode::kUnderdetermined) break;
     }
   }
   const double estimate_ms = MillisecondsSince(estimate_start);
   if (!status.ok()) {
-    std::fprintf(stderr, "ncsfm_calibrate: %s: no pose: %s\n", FLAGS_rays.c_str(), status.message().c_str());
+    std::fprintf(stderr, "ncsfm_calibrate: %s: no pose: %s\n", input_name.c_str(), status.message().c_str());
     return status.code() == ncsfm::StatusCode::kInvalidArgument ? kExitBadInput : kExitNoPose;
   }
   const ncsfm::RelativePoseReport& tv = report.two_view;
   const ncsfm::RelativePoseCandidate& best = *tv.best();
   ncsfm::Rigid3d pose = best.cam2_from_cam1;
+  LogClassification("view 1", tv.classification1);
+  LogClassification("view 2", tv.classification2);
+  VLOG(1) << "class " << ncsfm::CameraClassName(tv.camera_class) << " (" << tv.essential_size << "x"
+          << tv.essential_size << " essential matrix), " << tv.candidates.size() << " pose candidate(s); "
+          << (FLAGS_ransac ? "LO-MSAC: " + std::to_string(report.num_trials) + " samples, " +
+                                 std::to_string(report.num_local_optimizations) + " local optimisations, " +
+                                 std::to_string(report.num_inliers) + " of " + std::to_string(est1.size()) +
+                                 " inliers"
+                           : std::string("linear least squares on all correspondences"))
+          << " in " << estimate_ms << " ms";
 
   // Angular error of every correspondence under a pose (orthographic cameras observe no depth: there
   // the unsigned angular gap between the rays, as in RANSAC).
-  auto errors_under = [&](const ncsfm::Rigid3d& p) {
-    std::vector<double> e(data.rays1.size());
-    for (size_t i = 0; i < e.size(); ++i) {
-      e[i] = tv.camera_class == ncsfm::CameraClass::kCentralInfinite
-                 ? ncsfm::UnsignedAngularGap(p, data.rays1[i], data.rays2[i])
-                 : ncsfm::AngularError(p, data.rays1[i], data.rays2[i]);
+  const double threshold_rad = FLAGS_threshold_deg / kRadToDeg;
+  std::vector<double> errors_rad(n);
+  std::vector<char> inlier_mask(n);
+  auto score = [&](const ncsfm::Rigid3d& p) {
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+      errors_rad[i] = tv.camera_class == ncsfm::CameraClass::kCentralInfinite
+                          ? ncsfm::UnsignedAngularGap(p, data.rays1[i], data.rays2[i])
+                          : ncsfm::AngularError(p, data.rays1[i], data.rays2[i]);
+      inlier_mask[i] = errors_rad[i] < threshold_rad;
+      count += inlier_mask[i];
     }
-    return e;
+    return count;
   };
-  std::vector<char> inlier_mask = report.inlier_mask;
-  std::vector<double> errors_rad = errors_under(pose);
+  const auto score_start = std::chrono::steady_clock::now();
+  if (FLAGS_ransac) {
+    const int count = score(pose);
+    VLOG(1) << "scored all " << n << " correspondences: " << count << " inliers";
+  } else {
+    score(pose);
+    inlier_mask.assign(n, 1);  // least squares on everything: every correspondence is an inlier
+  }
+  const double score_ms = MillisecondsSince(score_start);
+
   double refine_ms = 0.0;
   std::string refine_message = "not refined";
   std::optional<Eigen::Matrix<double, 6, 6>> covariance;
@@ -197,27 +295,39 @@ int main(int argc, char** argv) {
   if (FLAGS_refine) {
     const auto refine_start = std::chrono::steady_clock::now();
     std::vector<ncsfm::Ray> in1, in2;
-    for (size_t i = 0; i < inlier_mask.size(); ++i) {
+    const int num_in = static_cast<int>(std::count(inlier_mask.begin(), inlier_mask.end(), 1));
+    in1.reserve(num_in);
+    in2.reserve(num_in);
+    for (int i = 0; i < n; ++i) {
       if (!inlier_mask[i]) continue;
       in1.push_back(data.rays1[i]);
       in2.push_back(data.rays2[i]);
     }
     ncsfm::RefineOptions refine_options;
+    const bool sampson = FLAGS_refine_mode == "sampson" ||
+                         (FLAGS_refine_mode == "auto" && num_in > FLAGS_gold_standard_max_inliers);
+    refine_options.mode = sampson ? ncsfm::RefineMode::kSampson : ncsfm::RefineMode::kGoldStandard;
     // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
     refine_options.loss = ncsfm::RobustLossType::kHuber;
-    refine_options.loss_scale_rad = FLAGS_threshold_deg / kRadToDeg / 3.0;
+    refine_options.loss_scale_rad = threshold_rad / 3.0;
     ncsfm::RefineResult refined;
-    const ncsfm::Status rs =
-        ncsfm::RefineRelativePose(refine_options, in1, in2, tv.camera_class, pose, &refined);
+    const ncsfm::Status rs = ncsfm::RefineRelativePose(refine_options, in1, in2, tv.camera_class, pose, &refined);
+    const char* mode_name = sampson ? "Sampson" : "gold standard";
     if (rs.ok()) {
       pose = refined.cam2_from_cam1;
       unobservable |= refined.unobservable;
       if (refined.has_covariance) covariance = refined.covariance.covariance;
-      refine_message = "refined (" + refined.termination_type + ", " + std::to_string(refined.num_iterations) +
-                       " iterations)";
+      refine_message = std::string("refined (") + refined.termination_type + ", " +
+                       std::to_string(refined.num_iterations) + " iterations, " + mode_name + ", " +
+                       std::to_string(num_in) + " inliers)";
+      VLOG(1) << mode_name << " refinement on " << num_in << " inliers: " << refined.termination_type << " after "
+              << refined.num_iterations << " iterations, cost " << refined.initial_cost << " -> "
+              << refined.final_cost << " rad^2, setup " << 1e3 * refined.setup_time_s << " ms, solve "
+              << 1e3 * refined.solve_time_s << " ms, covariance " << 1e3 * refined.covariance_time_s << " ms"
+              << (refined.has_covariance ? std::string() : " (no covariance: " + refined.covariance_message + ")");
       // Inliers re-decided under the refined pose.
-      errors_rad = errors_under(pose);
-      for (size_t i = 0; i < inlier_mask.size(); ++i) inlier_mask[i] = errors_rad[i] < FLAGS_threshold_deg / kRadToDeg;
+      const int count = score(pose);
+      VLOG(1) << "inliers under the refined pose: " << count;
     } else {
       refine_message = "refinement failed, linear estimate kept: " + rs.message();
       LOG(WARNING) << refine_message;
@@ -228,16 +338,15 @@ int main(int argc, char** argv) {
   ncsfm::CalibrationResult result;
   result.SetCameraClass(tv.camera_class);
   result.set_cam2_from_cam1(pose);
-  result.num_correspondences = static_cast<int>(data.rays1.size());
+  result.num_correspondences = n;
   double sum_sq = 0.0;
-  for (size_t i = 0; i < inlier_mask.size(); ++i) {
+  for (int i = 0; i < n; ++i) {
     if (!inlier_mask[i]) continue;
-    result.inliers.push_back(static_cast<int>(i));
+    result.inliers.push_back(i);
     sum_sq += errors_rad[i] * errors_rad[i];
   }
   result.num_inliers = static_cast<int>(result.inliers.size());
-  result.rms_angular_error_deg =
-      result.num_inliers > 0 ? std::sqrt(sum_sq / result.num_inliers) * kRadToDeg : 0.0;
+  result.rms_angular_error_deg = result.num_inliers > 0 ? std::sqrt(sum_sq / result.num_inliers) * kRadToDeg : 0.0;
   result.translation_scale_observable = ncsfm::IsScaleObservable(tv.camera_class);
   result.unobservable = UnobservableNames(unobservable);
   result.covariance = covariance;
@@ -253,16 +362,21 @@ int main(int argc, char** argv) {
   }
   result.timings_ms["read"] = read_ms;
   result.timings_ms["estimate"] = estimate_ms;
+  result.timings_ms["score"] = score_ms;
   result.timings_ms["refine"] = refine_ms;
   result.timings_ms["total"] = MillisecondsSince(start);
   result.version = kVersion;
-  result.message = (FLAGS_ransac ? "robust estimate (" + std::to_string(report.num_trials) + " samples)"
-                                 : std::string("linear least-squares estimate")) +
-                   ", " + refine_message;
+  std::string estimate_message =
+      FLAGS_ransac ? "robust estimate (" + std::to_string(report.num_trials) + " samples" +
+                         (subsampled ? " on a subsample of " + std::to_string(est1.size()) : std::string()) + ")"
+                   : std::string("linear least-squares estimate");
+  result.message = estimate_message + ", " + refine_message + "; input: " + data.description;
   if (!ncsfm::WriteCalibrationResult(FLAGS_out, result, &error)) {
     std::fprintf(stderr, "ncsfm_calibrate: cannot write result: %s\n", error.c_str());
     return kExitBadInput;
   }
+  VLOG(1) << "timings (ms): read " << read_ms << ", estimate " << estimate_ms << ", score " << score_ms
+          << ", refine " << refine_ms << ", total " << result.timings_ms["total"];
 
   std::printf("class: %s (%dx%d essential matrix)\n", ncsfm::CameraClassName(tv.camera_class), tv.essential_size,
               tv.essential_size);
@@ -278,9 +392,9 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   std::printf("RMS angular error over inliers: %.4f deg\n", result.rms_angular_error_deg);
-  std::printf("%s\n", refine_message.c_str());
-  std::printf("time: %.1f ms (read %.1f, estimate %.1f, refine %.1f)\n", result.timings_ms["total"], read_ms,
-              estimate_ms, refine_ms);
+  std::printf("%s, %s\n", estimate_message.c_str(), refine_message.c_str());
+  std::printf("time: %.1f ms (read %.1f, estimate %.1f, score %.1f, refine %.1f)\n", result.timings_ms["total"],
+              read_ms, estimate_ms, score_ms, refine_ms);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return 0;
 }

@@ -5,8 +5,15 @@
 
 #include <Eigen/Geometry>
 
+#include <glog/logging.h>
+
+#include "data_gen/model_camera.h"
 #include "data_gen/number_text.h"
 #include "data_gen/spherical_mirror.h"
+#include "ncsfm/camera/fisheye.h"
+#include "ncsfm/camera/generic_grid.h"
+#include "ncsfm/camera/pinhole.h"
+#include "ncsfm/camera/rig.h"
 #include "ncsfm/testing/synthetic_scene.h"
 
 namespace ncsfm {
@@ -26,6 +33,14 @@ constexpr double kDivergentViewAngleFraction = 0.9;  // of the non-overlap limit
 constexpr double kEyeBodyRadius = 0.05;          // m
 constexpr double kRandomRaysRadius = 0.5;        // m
 constexpr int kMaxCameras = 64;
+// Camera-model families (camera/ models, with camera files and pixel matches).
+constexpr double kFisheyeFocalFraction = 0.5;    // fisheye focal length = 0.5 focal_px (px per rad)
+constexpr double kFisheyeHalfSideRad = 1.7;      // image half-side = f * 1.7 rad: 97 deg along the axes
+constexpr double kFisheyeMaxK1 = 0.02;           // k1 in [0, 0.02], k2 in [0, 0.002]: theta_d monotone
+constexpr double kFisheyeMaxK2 = 0.002;
+constexpr int kGridSpacingPx = 16;               // generic grid: node spacing
+constexpr double kPinholeRigMaxK1 = 0.02;        // pinhole_rig: radial distortion k1 in [-0.02, 0.02]
+constexpr double kPinholeRigViewAngleDeg = 45.0; // half-angle along the image axes
 
 std::string FamilyPrefix(const char* name) { return std::string("family ") + name + ": "; }
 
@@ -206,6 +221,93 @@ std::unique_ptr<WorldCamera> MakeRandomRays(const WorldOptions& o, Random* /*rng
   return std::make_unique<SyntheticCameraAdapter>(camera, 0.0, SceneRadius(o));
 }
 
+// ---- Camera-model families: the rays are a camera/ model's rays of pixels (data_gen/model_camera.h).
+
+std::unique_ptr<WorldCamera> ModelCamera(std::shared_ptr<const CameraModel> model,
+                                         std::optional<Eigen::Vector3d> preferred_view_direction) {
+  std::string error;
+  std::unique_ptr<ModelWorldCamera> camera = ModelWorldCamera::Create(std::move(model), preferred_view_direction, &error);
+  CHECK(camera != nullptr) << error;
+  return camera;
+}
+
+// Equidistant-like Kannala-Brandt fisheye, square image, principal point at the centre.
+FisheyeParams DrawFisheye(const WorldOptions& o, Random* rng) {
+  FisheyeParams p;
+  p.fx = p.fy = kFisheyeFocalFraction * o.focal_px;
+  // Odd side with (side - 1) a multiple of the grid spacing, so a node grid covers the image exactly.
+  const int cells = static_cast<int>(std::ceil(2.0 * p.fx * kFisheyeHalfSideRad / kGridSpacingPx));
+  p.width = p.height = cells * kGridSpacingPx + 1;
+  p.cx = p.cy = 0.5 * (p.width - 1);
+  p.k1 = rng->Uniform(0.0, kFisheyeMaxK1);
+  p.k2 = rng->Uniform(0.0, kFisheyeMaxK2);
+  return p;
+}
+
+std::unique_ptr<FisheyeModel> CreateFisheye(const FisheyeParams& p) {
+  std::string error;
+  std::unique_ptr<FisheyeModel> fisheye = FisheyeModel::Create(p, &error);
+  CHECK(fisheye != nullptr) << error;
+  return fisheye;
+}
+
+std::unique_ptr<WorldCamera> MakeFisheye(const WorldOptions& o, Random* rng) {
+  return ModelCamera(CreateFisheye(DrawFisheye(o, rng)), Eigen::Vector3d::UnitZ());
+}
+
+// A per-pixel camera calibrated from a fisheye: its rays at a node every kGridSpacingPx pixels over the
+// whole image, declared central with the centre at the origin.
+std::unique_ptr<WorldCamera> MakeGenericGridFisheye(const WorldOptions& o, Random* rng) {
+  const FisheyeParams p = DrawFisheye(o, rng);
+  const std::unique_ptr<FisheyeModel> fisheye = CreateFisheye(p);
+  RayGrid grid;
+  grid.num_cols = (p.width - 1) / kGridSpacingPx + 1;
+  grid.num_rows = (p.height - 1) / kGridSpacingPx + 1;
+  grid.dx = grid.dy = kGridSpacingPx;
+  grid.rays.resize(static_cast<size_t>(grid.num_cols) * grid.num_rows);
+  for (int r = 0; r < grid.num_rows; ++r) {
+    for (int c = 0; c < grid.num_cols; ++c) {
+      const bool ok = fisheye->PixelToRay(Eigen::Vector2d(c * grid.dx, r * grid.dy),
+                                          &grid.rays[static_cast<size_t>(r) * grid.num_cols + c]);
+      CHECK(ok) << "fisheye node (" << r << ", " << c << ") has no ray";
+    }
+  }
+  CanonicalFrame central;
+  CHECK(CanonicalFrameCentralFinite(Eigen::Vector3d::Zero(), &central));
+  std::string error;
+  std::shared_ptr<const CameraModel> model =
+      GenericGridModel::Create(p.width, p.height, std::move(grid), central, GenericGridOptions(), &error);
+  CHECK(model != nullptr) << error;
+  return ModelCamera(std::move(model), Eigen::Vector3d::UnitZ());
+}
+
+// The rig family's layout as a camera/ rig of pinhole models with small radial distortion; each
+// image is square, its half-side subtending max_view_angle_deg at the focal length focal_px.
+std::unique_ptr<WorldCamera> MakePinholeRig(const WorldOptions& o, Random* rng) {
+  std::vector<std::unique_ptr<CameraModel>> cameras;
+  std::vector<Rigid3d> cams_from_rig;
+  Eigen::Vector3d axes_sum = Eigen::Vector3d::Zero();
+  std::string error;
+  for (int k = 0; k < o.num_cameras; ++k) {
+    const Eigen::Vector3d centre = rng->NormalVector3(kRigCentreStddev);
+    const Eigen::Vector3d axis = rng->RandomRotation(kRigMaxTiltRad) * Eigen::Vector3d::UnitZ();
+    const Eigen::Matrix3d rig_from_cam = LookingAlong(axis, Eigen::Vector3d::UnitY());
+    axes_sum += axis;
+    PinholeParams p;
+    p.fx = p.fy = o.focal_px;
+    p.width = p.height = 2 * static_cast<int>(std::ceil(o.focal_px * std::tan(o.max_view_angle_deg * kDegToRad)));
+    p.cx = p.cy = 0.5 * (p.width - 1);
+    p.k1 = rng->Uniform(-kPinholeRigMaxK1, kPinholeRigMaxK1);
+    std::unique_ptr<PinholeModel> pinhole = PinholeModel::Create(p, &error);
+    CHECK(pinhole != nullptr) << error;
+    cameras.push_back(std::move(pinhole));
+    cams_from_rig.push_back(Rigid3d(rig_from_cam.transpose(), -rig_from_cam.transpose() * centre));
+  }
+  std::shared_ptr<const CameraModel> rig = RigModel::Create(std::move(cameras), cams_from_rig, RigClassOptions(), &error);
+  CHECK(rig != nullptr) << error;
+  return ModelCamera(std::move(rig), axes_sum.normalized());
+}
+
 std::vector<WorldFamily> BuildFamilies() {
   return {
       {"pinhole", CameraClass::kCentralFinite,
@@ -273,6 +375,28 @@ std::vector<WorldFamily> BuildFamilies() {
        "one pinhole at the origin and two convex spherical mirrors in front of it (catadioptric stereo): two "
        "different axes, so no line meets all rays",
        false, false, false, NoDefaults, NoCheck, MakeTwoSphereMirrors},
+      {"fisheye", CameraClass::kCentralFinite,
+       "Kannala-Brandt fisheye at the origin looking along +z (camera/fisheye.h): f = focal_px / 2, square image "
+       "of half-side f * 1.7 rad, k1 in [0, 0.02], k2 in [0, 0.002]; camera file and pixel matches",
+       false, false, true, NoDefaults, NoCheck, MakeFisheye},
+      {"generic_grid_fisheye", CameraClass::kCentralFinite,
+       "per-pixel camera (camera/generic_grid.h): the fisheye family's rays at a node every 16 px, interpolated, "
+       "declared central; camera file (+ .grid side file) and pixel matches",
+       false, false, true, NoDefaults, NoCheck, MakeGenericGridFisheye},
+      {"pinhole_rig", CameraClass::kNonCentral,
+       "the rig family's layout as a camera/ rig of num_cameras (default 4) distorted pinholes (f = focal_px, "
+       "k1 in [-0.02, 0.02], square images of half-angle max_view_angle_deg, default 45); camera file and "
+       "pixel matches (the images stacked vertically)",
+       true, true, true,
+       [](WorldOptions* o) {
+         if (o->num_cameras == 0) o->num_cameras = 4;
+         if (o->max_view_angle_deg == 0.0) o->max_view_angle_deg = kPinholeRigViewAngleDeg;
+       },
+       [](const WorldOptions& o, std::string* e) {
+         return CheckNumCameras("pinhole_rig", o, 3, "2 centres make an axial camera", e) &&
+                CheckViewAngle("pinhole_rig", o, 75.0, e);
+       },
+       MakePinholeRig},
   };
 }
 

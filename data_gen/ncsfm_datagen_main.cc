@@ -53,8 +53,10 @@ DEFINE_double(max_view_angle_deg, kDefaults.max_view_angle_deg,
               "stereo_bar, rig, rig_divergent).");
 DEFINE_uint64(seed, kDefaults.seed, "Random seed: the same flags and seed give the same bytes.");
 DEFINE_string(out, "", "Output prefix (required): writes PREFIX.rays and PREFIX.truth.json.");
-DEFINE_bool(matches, false, "Also write PREFIX.matches, the pixels of the rays (families with a pixel model: pinhole; "
-            "not with --random_local_frames).");
+DEFINE_bool(matches, false,
+            "Also write PREFIX.matches, the pixels of the rays (families with a pixel model: pinhole, fisheye, "
+            "generic_grid_fisheye, pinhole_rig; not with --random_local_frames), and for the camera-model families "
+            "PREFIX.camera.json, the camera file (generic_grid_fisheye: also PREFIX.camera.grid).");
 DEFINE_bool(verify_class, kDefaults.verify_class,
             "Check that ClassifyRays assigns the generated rays the family's class (exit 1 if not).");
 
@@ -73,7 +75,7 @@ const char kUsage[] =
     "Outputs: PREFIX.rays (ray correspondences, shared/RAYFILE.md, with '# camera:', '# source:' and\n"
     "'# units: m' metadata), PREFIX.truth.json (the ground truth in the calibration tool's result format:\n"
     "camera class, cam2_from_cam1 with X2 = R X1 + t, inliers, the RMS angular noise, unobservable pose\n"
-    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches with --matches.\n"
+    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches (+ PREFIX.camera.json) with --matches.\n"
     "Exit codes: 0 ok, 2 bad flags or usage, 1 the scene cannot be generated or written.";
 
 int Usage(const std::string& message) {
@@ -217,6 +219,7 @@ int main(int argc, char** argv) {
             << ncsfm::CameraClassName(world.camera_class) << ", RMS noise "
             << ncsfm::internal::ShortestDouble(world.rms_angular_noise_rad * 180.0 / M_PI) << " deg), " << paths.truth;
   if (!paths.matches.empty()) std::cout << ", " << paths.matches;
+  if (!paths.camera.empty()) std::cout << ", " << paths.camera;
   std::cout << "\n";
   return kExitOk;
 }

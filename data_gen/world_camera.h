@@ -29,6 +29,8 @@
 
 namespace ncsfm {
 
+class CameraModel;
+
 // Smallest distance (m) between a scene point and the origin of its ray, or a centre or slit.
 inline constexpr double kWorldMinClearance = 0.3;
 
@@ -64,6 +66,9 @@ class WorldCamera {
   // The default camera has none.
   virtual bool HasPixelModel() const { return false; }
   virtual bool Project(const Ray& /*ray*/, Eigen::Vector2d* /*pixel*/) const { return false; }
+  // The camera/ model whose pixels Project gives (camera frame = the model's local frame), for a
+  // camera file (camera/camera_file.h); nullptr if the pixel model is not one (or there is none).
+  virtual const CameraModel* camera_model() const { return nullptr; }
 
   // x-slit parameters W, Y in the conventions of classify/canonical_frame.h (0 for other classes):
   // two finite slits: W = YZ/X (its sign is intrinsic), Y > 0; finite + infinite slit: W <= 0

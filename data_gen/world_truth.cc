@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "data_gen/number_text.h"
+#include "ncsfm/camera/camera_file.h"
+#include "ncsfm/camera/camera_model.h"
 #include "ncsfm/util/atomic_file.h"
 
 #ifndef NCSFM_DATAGEN_VERSION
@@ -225,11 +227,16 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
   matches->clear();
   matches->pixels1 = world.pixels1;
   matches->pixels2 = world.pixels2;
-  matches->metadata = {{"pixel_model", "pinhole: x = f X/Z, y = f Y/Z in the camera frame (the rays' frame)"},
-                       {"focal_px", ShortestDouble(world.options.focal_px)},
-                       {"principal_point_px", "0 0"},
-                       {"family", world.options.family},
-                       {"source", WorldCommandLine(world.options)}};
+  if (const CameraModel* model = world.camera->camera_model()) {
+    matches->metadata = {{"pixel_model", model->model_name() + ": the camera file written with it (PREFIX" +
+                                             kCameraFileSuffix + ")"}};
+  } else {
+    matches->metadata = {{"pixel_model", "pinhole: x = f X/Z, y = f Y/Z in the camera frame (the rays' frame)"},
+                         {"focal_px", ShortestDouble(world.options.focal_px)},
+                         {"principal_point_px", "0 0"}};
+  }
+  matches->metadata.push_back({"family", world.options.family});
+  matches->metadata.push_back({"source", WorldCommandLine(world.options)});
   return true;
 }
 
@@ -253,6 +260,11 @@ bool WriteWorldFiles(const SyntheticWorld& world, const std::string& prefix, boo
     const std::string matches_path = Join(prefix, ".matches");
     if (!WriteMatchFile(matches_path, matches, error)) return false;
     paths->matches = matches_path;
+    if (const CameraModel* model = world.camera->camera_model()) {
+      const std::string camera_path = Join(prefix, kCameraFileSuffix);
+      if (!WriteCameraFile(camera_path, *model, error)) return false;
+      paths->camera = camera_path;
+    }
   }
   return true;
 }

@@ -7,7 +7,10 @@
 //                      `# family: <world family>`, `# source: ncsfm_datagen <arguments>`;
 //   PREFIX.truth.json  the ground truth, shaped like the calibration tool's result (io/result_json.h)
 //                      so that result and truth compare key by key, plus a "generator" object;
-//   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h).
+//   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h);
+//   PREFIX.camera.json (with the matches, families whose pixel model is a camera/ model) the camera
+//                      file (camera/camera_file.h; a generic grid adds PREFIX.camera.grid). The model's
+//                      ray of the pixels in row i is row i of PREFIX.rays (both views: the same camera).
 // The bytes depend only on the world (hence on the WorldOptions), not on the prefix or the time.
 
 #include <string>
@@ -19,6 +22,9 @@
 #include "ncsfm/io/result_json.h"
 
 namespace ncsfm {
+
+// Suffix of the camera file: PREFIX.camera.json.
+inline constexpr const char* kCameraFileSuffix = ".camera.json";
 
 // The arguments that regenerate the world, in a fixed order and with round-trip exact numbers:
 // "ncsfm_datagen --family=rig --motion=generic --num_correspondences=200 ... --seed=7". Family
@@ -53,6 +59,7 @@ struct WorldFilePaths {
   std::string rays;     // PREFIX.rays
   std::string truth;    // PREFIX.truth.json
   std::string matches;  // PREFIX.matches, empty if not written
+  std::string camera;   // PREFIX.camera.json, empty if not written
 };
 
 // Writes the files (each atomically, util/atomic_file.h). write_matches needs a world with pixels.

@@ -22,6 +22,13 @@ bool RaysFromPixelMatches(const CameraModel& cam1, const CameraModel& cam2, cons
                           const std::vector<Eigen::Vector2d>& pixels2, std::vector<Ray>* rays1, std::vector<Ray>* rays2,
                           std::string* error);
 
+// One match: *ray1 = cam1's ray of pixel1, *ray2 = cam2's ray of pixel2 (local frames). On a bad pixel
+// returns false with *reason saying which camera and why, without a match index (callers that know the
+// file line prefix it), e.g. "pixel (700.5, 10) of camera 1 (pinhole) is outside its 640x480 image"; the
+// rays are then unspecified. For streaming readers (io/match_file.h's StreamMatchFile).
+bool RaysFromPixelMatch(const CameraModel& cam1, const CameraModel& cam2, const Eigen::Vector2d& pixel1,
+                        const Eigen::Vector2d& pixel2, Ray* ray1, Ray* ray2, std::string* reason);
+
 }  // namespace ncsfm
 
 #endif  // NCSFM_CAMERA_PIXEL_MATCHES_H_
