@@ -3,3 +3,9 @@ target_compile_definitions(test_apps_ncsfm_calibrate PRIVATE
   NCSFM_CALIBRATE_BIN="$<TARGET_FILE:ncsfm_calibrate>" NCSFM_DATAGEN_BIN="$<TARGET_FILE:ncsfm_datagen>")
 add_dependencies(test_apps_ncsfm_calibrate ncsfm_calibrate ncsfm_datagen)
 set_tests_properties(apps/ncsfm_calibrate PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+ncsfm_add_test(NAME calibrate_matches SRCS calibrate_matches_test.cc LINK_LIBS ncsfm_io)
+target_compile_definitions(test_apps_calibrate_matches PRIVATE
+  NCSFM_CALIBRATE_BIN="$<TARGET_FILE:ncsfm_calibrate>" NCSFM_DATAGEN_BIN="$<TARGET_FILE:ncsfm_datagen>")
+add_dependencies(test_apps_calibrate_matches ncsfm_calibrate ncsfm_datagen)
+set_tests_properties(apps/calibrate_matches PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp_matches")

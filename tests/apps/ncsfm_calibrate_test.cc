@@ -1,50 +1,21 @@
 // End-to-end tests of ncsfm_calibrate on files written by ncsfm_datagen, and of its error contract
 // (shared/RAYFILE.md: exit 0 / 1 / 2, file:line messages, no result file on failure).
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "calibrate_test_util.h"
 #include "ncsfm/io/result_json.h"
 
 namespace ncsfm {
 namespace {
 
-std::string TempDir() {
-  const char* dir = std::getenv("TEST_TMPDIR");
-  std::string d = dir ? dir : ::testing::TempDir();
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
-
-CommandResult RunCommand(const std::string& command) {
-  CommandResult run;
-  const std::string log = TempDir() + "/command.log";
-  const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  run.output = ss.str();
-  return run;
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-}
+using testing_calibrate::CommandResult;
+using testing_calibrate::RunCommand;
+using testing_calibrate::TempDir;
+using testing_calibrate::WriteText;
 
 struct Case {
   const char* family;
