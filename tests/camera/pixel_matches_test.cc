@@ -65,5 +65,23 @@ TEST(PixelMatches, ErrorsNameTheMatch) {
   EXPECT_TRUE(r1.empty());
 }
 
+TEST(PixelMatch, OneMatchAsTheVectorVersionWithoutTheIndex) {
+  const auto cam1 = Pinhole();
+  const auto cam2 = FoldingFisheye();
+  const Eigen::Vector2d ok(300, 250);
+  Ray a1, a2;
+  std::string reason;
+  ASSERT_TRUE(RaysFromPixelMatch(*cam1, *cam2, ok, Eigen::Vector2d(400, 200), &a1, &a2, &reason)) << reason;
+  std::vector<Ray> r1, r2;
+  ASSERT_TRUE(RaysFromPixelMatches(*cam1, *cam2, {ok}, {Eigen::Vector2d(400, 200)}, &r1, &r2, &reason));
+  EXPECT_EQ(a1.direction, r1[0].direction);
+  EXPECT_EQ(a2.direction, r2[0].direction);
+  EXPECT_EQ(a2.origin, r2[0].origin);
+  EXPECT_FALSE(RaysFromPixelMatch(*cam1, *cam2, Eigen::Vector2d(-1, 0), ok, &a1, &a2, &reason));
+  EXPECT_EQ(reason, "pixel (-1, 0) of camera 1 (pinhole) is outside its 640x480 image");
+  EXPECT_FALSE(RaysFromPixelMatch(*cam1, *cam2, ok, Eigen::Vector2d(0, 0), &a1, &a2, &reason));
+  EXPECT_EQ(reason, "camera 2 (fisheye) has no ray for pixel (0, 0) (outside its domain or not converged)");
+}
+
 }  // namespace
 }  // namespace ncsfm

@@ -1,6 +1,7 @@
 #include "data_gen/world_truth.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "data_gen_test_util.h"
+#include "ncsfm/camera/camera_file.h"
+#include "ncsfm/camera/pixel_matches.h"
 #include "ncsfm/io/match_file.h"
 #include "ncsfm/io/ray_file.h"
 #include "ncsfm/io/result_json.h"
@@ -226,6 +229,37 @@ TEST_F(WorldTruthTest, PinholeMatchesAreThePixelsOfTheRays) {
     const Eigen::Vector3d d2 = Eigen::Vector3d(m.pixels2[i].x() / 600.0, m.pixels2[i].y() / 600.0, 1.0).normalized();
     EXPECT_LT((d1 - w.rays1[i].direction).norm(), kPixelTol) << i;
     EXPECT_LT((d2 - w.rays2[i].direction).norm(), kPixelTol) << i;
+  }
+}
+
+// The camera-model families write a camera file whose rays of the matched pixels are the written rays.
+TEST_F(WorldTruthTest, CameraFileRaysOfTheMatchesAreTheRays) {
+  constexpr double kRayTol = 1e-9;  // iterative inversions (distortion, grid projection) to round-off
+  for (const char* family : {"fisheye", "generic_grid_fisheye", "pinhole_rig"}) {
+    SCOPED_TRACE(family);
+    WorldOptions o = Options(family, 3);
+    o.num_correspondences = 60;
+    o.noise_rad = 1.0 / 800.0;
+    o.outlier_ratio = 0.2;
+    const SyntheticWorld w = Generate(o);
+    const WorldFilePaths paths = Write(w, family, /*matches=*/true);
+    ASSERT_EQ(paths.camera, Path(std::string(family) + ".camera.json"));
+    std::string error;
+    const std::unique_ptr<CameraModel> camera = ReadCameraFile(paths.camera, &error);
+    ASSERT_NE(camera, nullptr) << error;
+    EXPECT_EQ(camera->camera_class(), FindWorldFamily(family)->camera_class);
+    PixelMatches m;
+    ASSERT_TRUE(ReadMatchFile(paths.matches, &m, &error)) << error;
+    EXPECT_THAT(m.metadata[0].second, HasSubstr(camera->model_name() + ": the camera file"));
+    std::vector<Ray> rays1, rays2;
+    ASSERT_TRUE(RaysFromPixelMatches(*camera, *camera, m.pixels1, m.pixels2, &rays1, &rays2, &error)) << error;
+    ASSERT_EQ(rays1.size(), w.rays1.size());
+    for (std::size_t i = 0; i < rays1.size(); ++i) {
+      EXPECT_LT((rays1[i].direction - w.rays1[i].direction).norm(), kRayTol) << i;
+      EXPECT_LT((rays1[i].origin - w.rays1[i].origin).norm(), kRayTol) << i;
+      EXPECT_LT((rays2[i].direction - w.rays2[i].direction).norm(), kRayTol) << i;
+      EXPECT_LT((rays2[i].origin - w.rays2[i].origin).norm(), kRayTol) << i;
+    }
   }
 }
 
