@@ -9,3 +9,11 @@ target_compile_definitions(test_apps_calibrate_matches PRIVATE
   NCSFM_CALIBRATE_BIN="$<TARGET_FILE:ncsfm_calibrate>" NCSFM_DATAGEN_BIN="$<TARGET_FILE:ncsfm_datagen>")
 add_dependencies(test_apps_calibrate_matches ncsfm_calibrate ncsfm_datagen)
 set_tests_properties(apps/calibrate_matches PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp_matches")
+
+# 10^6 correspondences (issue 6): about 10 s to generate and 10-20 s to solve on one core.
+ncsfm_add_test(NAME calibrate_large SRCS calibrate_large_test.cc LINK_LIBS ncsfm_io)
+target_compile_definitions(test_apps_calibrate_large PRIVATE
+  NCSFM_CALIBRATE_BIN="$<TARGET_FILE:ncsfm_calibrate>" NCSFM_DATAGEN_BIN="$<TARGET_FILE:ncsfm_datagen>")
+add_dependencies(test_apps_calibrate_large ncsfm_calibrate ncsfm_datagen)
+set_tests_properties(apps/calibrate_large PROPERTIES LABELS "large" TIMEOUT 180
+  ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp_large")
