@@ -3,7 +3,7 @@ target_compile_options(ncsfm_demo PRIVATE -Wall -Wextra)
 target_link_libraries(ncsfm_demo PRIVATE ncsfm_twoview ncsfm_testing gflags)
 install(TARGETS ncsfm_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-add_executable(ncsfm_calibrate ncsfm_calibrate.cc calibrate_input.cc)
+add_executable(ncsfm_calibrate ncsfm_calibrate.cc calibrate_input.cc flag_check.cc)
 target_compile_options(ncsfm_calibrate PRIVATE -Wall -Wextra)
 target_include_directories(ncsfm_calibrate PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ncsfm_calibrate PRIVATE ncsfm_twoview ncsfm_refine ncsfm_io ncsfm_camera gflags)

@@ -31,6 +31,7 @@
 #include <glog/logging.h>
 
 #include "apps/calibrate_input.h"
+#include "apps/flag_check.h"
 #include "ncsfm/io/result_json.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/refine/refine_relative_pose.h"
@@ -139,6 +140,13 @@ std::vector<int> Subsample(int n, int m, uint64_t seed) {
   return all;
 }
 
+bool HasArgument(int argc, char** argv, const std::string& flag) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i] == flag || argv[i] == flag.substr(1)) return true;
+  }
+  return false;
+}
+
 void LogClassification(const char* view, const ncsfm::RayClassification& c) {
   VLOG(1) << view << ": " << ncsfm::CameraClassName(c.camera_class) << ", null space dimension "
           << c.null_space_dimension << ", singular values (RMS per ray) " << c.singular_values.transpose()
@@ -156,15 +164,25 @@ int main(int argc, char** argv) {
       "error, covariance, timings) and a short summary on stdout; --v=1 logs each stage on stderr.\n"
       "Exit codes: 0 success, 1 no pose could be estimated, 2 bad input or usage.");
   gflags::SetVersionString(kVersion);
+  auto usage_error = [](const std::string& message) {
+    std::fprintf(stderr, "ncsfm_calibrate: %s\n", message.c_str());
+    return kExitBadInput;
+  };
+  bool help = false;
+  std::string error;
+  if (!ncsfm::internal::CheckCommandLine(argc, argv, &help, &error)) return usage_error(error + " (see --help)");
+  if (help && !HasArgument(argc, argv, "--helpfull")) {
+    gflags::ShowUsageWithFlagsRestrict(argv[0], "apps/ncsfm_calibrate");
+    std::printf("\n  Logging (glog): --v=1 logs the classification of each view (singular values, null space\n"
+                "    dimension), the RANSAC samples and local optimisations, the refinement and the time of each\n"
+                "    stage on stderr. --helpfull lists every library flag.\n");
+    return 0;
+  }
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
   const auto start = std::chrono::steady_clock::now();
 
-  auto usage_error = [](const std::string& message) {
-    std::fprintf(stderr, "ncsfm_calibrate: %s\n", message.c_str());
-    return kExitBadInput;
-  };
   if (argc > 1) return usage_error(std::string("unexpected argument '") + argv[1] + "'");
   if (FLAGS_rays.empty() == FLAGS_matches.empty()) {
     return usage_error("give exactly one input: --rays=FILE or --matches=FILE --camera1=CAM.json (see --help)");
@@ -191,7 +209,6 @@ int main(int argc, char** argv) {
 
   const std::string& input_name = FLAGS_rays.empty() ? FLAGS_matches : FLAGS_rays;
   ncsfm::internal::CalibrationInput data;
-  std::string error;
   const bool read_ok = FLAGS_rays.empty()
                            ? ncsfm::internal::LoadMatchInput(FLAGS_matches, FLAGS_camera1, FLAGS_camera2, &data, &error)
                            : ncsfm::internal::LoadRayInput(FLAGS_rays, &data, &error);

@@ -170,6 +170,24 @@ TEST_F(CalibrateMatchErrors, UsageErrors) {
   ExpectRefused("", "give exactly one input");
   ExpectRefused("--matches=" + matches_, "--matches needs --camera1");
   ExpectRefused("--rays=" + g_.prefix + ".rays --camera1=" + camera_, "apply to --matches only");
+  // Flags gflags itself would reject (with exit status 1).
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " --no_such_flag=1", "unknown flag --no_such_flag");
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " --seed=abc", "invalid value 'abc' for --seed");
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " --ransac=maybe", "for --ransac (bool)");
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " --refine_mode=fast", "--refine_mode must be");
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " --ransac_subsample=-1", "--ransac_subsample");
+  ExpectRefused("--matches=" + matches_ + " --camera1=" + camera_ + " extra", "unexpected argument 'extra'");
+}
+
+TEST(CalibrateHelp, DocumentsEveryFlag) {
+  const CommandResult r = RunCommand(Calibrate() + " --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"-rays ", "-matches ", "-camera1 ", "-camera2 ", "-out ", "-camera_class ", "-ransac ",
+                           "-ransac_subsample ", "-refine ", "-refine_mode ", "-gold_standard_max_inliers ",
+                           "-threshold_deg ", "-seed ", "-max_iterations ", "--v=1", "Exit codes: 0 success"}) {
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag << "\n" << r.output;
+  }
+  EXPECT_EQ(r.output.find("-alsologtoemail"), std::string::npos) << "library flags only with --helpfull";
 }
 
 TEST_F(CalibrateMatchErrors, BadCameraFiles) {
