@@ -175,12 +175,16 @@ int main(int argc, char** argv) {
     gflags::ShowUsageWithFlagsRestrict(argv[0], "apps/ncsfm_calibrate");
     std::printf("\n  Logging (glog): --v=1 logs the classification of each view (singular values, null space\n"
                 "    dimension), the RANSAC samples and local optimisations, the refinement and the time of each\n"
-                "    stage on stderr. --helpfull lists every library flag.\n");
+                "    stage on stderr; --v=2 adds the libraries' level-1 logs (Ceres). --helpfull lists every library flag.\n");
     return 0;
   }
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
+  // --v=N: this tool's detail at N >= 1; the libraries' (Ceres' solver internals) only from N >= 2, at N - 1.
+  const int verbosity = FLAGS_v;
+  FLAGS_v = std::max(0, verbosity - 1);
+  google::SetVLOGLevel("ncsfm_calibrate", verbosity);
   const auto start = std::chrono::steady_clock::now();
 
   if (argc > 1) return usage_error(std::string("unexpected argument '") + argv[1] + "'");
