@@ -175,7 +175,8 @@ int main(int argc, char** argv) {
     gflags::ShowUsageWithFlagsRestrict(argv[0], "apps/ncsfm_calibrate");
     std::printf("\n  Logging (glog): --v=1 logs the classification of each view (singular values, null space\n"
                 "    dimension), the RANSAC samples and local optimisations, the refinement and the time of each\n"
-                "    stage on stderr; --v=2 adds the libraries' level-1 logs (Ceres). --helpfull lists every library flag.\n");
+                "    stage on stderr; --v=2 adds the libraries' level-1 logs (Ceres). --helpfull lists every library\n"
+                "    flag.\n");
     return 0;
   }
   gflags::ParseCommandLineFlags(&argc, &argv, true);

@@ -226,7 +226,8 @@ std::unique_ptr<WorldCamera> MakeRandomRays(const WorldOptions& o, Random* /*rng
 std::unique_ptr<WorldCamera> ModelCamera(std::shared_ptr<const CameraModel> model,
                                          std::optional<Eigen::Vector3d> preferred_view_direction) {
   std::string error;
-  std::unique_ptr<ModelWorldCamera> camera = ModelWorldCamera::Create(std::move(model), preferred_view_direction, &error);
+  std::unique_ptr<ModelWorldCamera> camera =
+      ModelWorldCamera::Create(std::move(model), preferred_view_direction, &error);
   CHECK(camera != nullptr) << error;
   return camera;
 }
@@ -303,7 +304,8 @@ std::unique_ptr<WorldCamera> MakePinholeRig(const WorldOptions& o, Random* rng) 
     cameras.push_back(std::move(pinhole));
     cams_from_rig.push_back(Rigid3d(rig_from_cam.transpose(), -rig_from_cam.transpose() * centre));
   }
-  std::shared_ptr<const CameraModel> rig = RigModel::Create(std::move(cameras), cams_from_rig, RigClassOptions(), &error);
+  std::shared_ptr<const CameraModel> rig =
+      RigModel::Create(std::move(cameras), cams_from_rig, RigClassOptions(), &error);
   CHECK(rig != nullptr) << error;
   return ModelCamera(std::move(rig), axes_sum.normalized());
 }

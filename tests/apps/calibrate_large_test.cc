@@ -91,7 +91,8 @@ TEST(CalibrateLarge, MillionCorrespondencesInUnderAMinute) {
     }
   }
 
-  const ProcessRun big = Measure({NCSFM_CALIBRATE_BIN, "--rays=" + prefix + ".rays", "--out=" + prefix + ".result.json"});
+  const ProcessRun big =
+      Measure({NCSFM_CALIBRATE_BIN, "--rays=" + prefix + ".rays", "--out=" + prefix + ".result.json"});
   ASSERT_EQ(big.exit_code, 0) << big.output;
   const ProcessRun small =
       Measure({NCSFM_CALIBRATE_BIN, "--rays=" + prefix + "_small.rays", "--out=" + prefix + "_small.result.json"});

@@ -51,7 +51,8 @@ TEST_P(CalibrateMatches, MatchesTheGroundTruth) {
   const Generated g = Generate(GetParam(), std::string("matches_") + GetParam(), 0.3);
   const std::string out = g.prefix + ".result.json";
   const CommandResult cal =
-      RunCommand(Calibrate() + " --matches=" + g.prefix + ".matches --camera1=" + g.prefix + ".camera.json --out=" + out);
+      RunCommand(Calibrate() + " --matches=" + g.prefix + ".matches --camera1=" + g.prefix + ".camera.json" +
+                 " --out=" + out);
   ASSERT_EQ(cal.exit_code, 0) << cal.output;
   CalibrationResult result;
   std::string error;
@@ -209,7 +210,8 @@ TEST_F(CalibrateMatchErrors, BadCameraFiles) {
   ExpectBadCamera("rig_camera.json",
                   R"({"model": "rig", "params": {"cameras": [{"params": {}, "cam_from_rig": {}}]}})",
                   "params.cameras[0]");
-  ExpectBadCamera("grid.json", R"({"model": "generic_grid", "params": {"width": 10, "height": 10, "grid_file": "gone.grid"}})",
+  ExpectBadCamera("grid.json",
+                  R"({"model": "generic_grid", "params": {"width": 10, "height": 10, "grid_file": "gone.grid"}})",
                   "params.grid_file: " + TempDir() + "/gone.grid: cannot open");
 }
 

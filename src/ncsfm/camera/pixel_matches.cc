@@ -18,15 +18,15 @@ bool OneRay(const CameraModel& cam, int camera_index, const Eigen::Vector2d& pix
   const std::string camera = "camera " + std::to_string(camera_index) + " (" + cam.model_name() + ")";
   if (!pixel.allFinite()) {
     return internal::Fail(error, "pixel of camera " + std::to_string(camera_index) + " is not finite " +
-                                     PixelString(pixel));
+                                 PixelString(pixel));
   }
   if (!cam.IsInImage(pixel)) {
     return internal::Fail(error, "pixel " + PixelString(pixel) + " of " + camera + " is outside its " +
-                                     std::to_string(cam.width()) + "x" + std::to_string(cam.height()) + " image");
+                                 std::to_string(cam.width()) + "x" + std::to_string(cam.height()) + " image");
   }
   if (!cam.PixelToRay(pixel, ray)) {
     return internal::Fail(error, camera + " has no ray for pixel " + PixelString(pixel) +
-                                     " (outside its domain or not converged)");
+                                 " (outside its domain or not converged)");
   }
   return true;
 }
