@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "calibrate_test_util.h"
@@ -82,6 +83,53 @@ INSTANTIATE_TEST_SUITE_P(Families, CalibrateEndToEnd,
                                            Case{"pinhole", 0.5}, Case{"orthographic", 0.5}, Case{"xslit", 0.3},
                                            Case{"pushbroom", 0.3}, Case{"axial_infinite", 0.3}),
                          [](const auto& info) { return std::string(info.param.family); });
+
+// Mahalanobis distance^2 of the rotation error of `r` from the truth under r's covariance (pose_covariance.h:
+// R_true = Exp([omega]x) R_est, omega first).
+double RotationChi2(const CalibrationResult& r, const CalibrationResult& truth) {
+  const Eigen::AngleAxisd aa(Eigen::Matrix3d(truth.rotation * r.rotation.transpose()));
+  const Eigen::Vector3d omega = aa.angle() * aa.axis();
+  const Eigen::Matrix3d cov = r.covariance->topLeftCorner<3, 3>();
+  return omega.dot(cov.ldlt().solve(omega));
+}
+
+// The large-input path on a small file: RANSAC on a subsample, then every row scored and refined, with the
+// Sampson cost. It is within 3 sigma of the truth, as is the full gold-standard run's rotation (their robust
+// costs differ: Huber on the 2-view angle vs on the Sampson residual, so they differ by up to ~2 sigma), and
+// the two find the same inliers but a few.
+TEST(CalibrateLargeInputPath, SubsampleAndSampsonAsAccurateAsTheFullRun) {
+  constexpr double kChi2ThreeDof999 = 16.27;
+  const std::string prefix = TempDir() + "/subsample";
+  ASSERT_EQ(RunCommand(std::string(NCSFM_DATAGEN_BIN) + " --family=rig --num_correspondences=600 --noise_px=1 " +
+                       "--outlier_ratio=0.3 --seed=5 --out=" + prefix)
+                .exit_code,
+            0);
+  const CommandResult full = RunCommand(std::string(NCSFM_CALIBRATE_BIN) + " --rays=" + prefix + ".rays --out=" +
+                                        prefix + ".full.json");
+  ASSERT_EQ(full.exit_code, 0) << full.output;
+  const CommandResult sub = RunCommand(std::string(NCSFM_CALIBRATE_BIN) + " --rays=" + prefix + ".rays --out=" +
+                                       prefix + ".sub.json --ransac_subsample=150 --refine_mode=sampson");
+  ASSERT_EQ(sub.exit_code, 0) << sub.output;
+  EXPECT_NE(sub.output.find("on a subsample of 150"), std::string::npos) << sub.output;
+  EXPECT_NE(sub.output.find("Sampson, "), std::string::npos) << sub.output;
+  EXPECT_NE(full.output.find("gold standard, "), std::string::npos) << full.output;
+  CalibrationResult a, b, truth;
+  std::string error;
+  ASSERT_TRUE(ReadCalibrationResult(prefix + ".full.json", &a, &error)) << error;
+  ASSERT_TRUE(ReadCalibrationResult(prefix + ".sub.json", &b, &error)) << error;
+  ASSERT_TRUE(ReadCalibrationResult(prefix + ".truth.json", &truth, &error)) << error;
+  ASSERT_TRUE(a.covariance.has_value() && b.covariance.has_value());
+  EXPECT_LT(RotationChi2(a, truth), kChi2ThreeDof999);
+  EXPECT_LT(RotationChi2(b, truth), kChi2ThreeDof999);
+  // Translation: the Sampson run within 3 sigma (chi2 6.9 here). The gold-standard run's translation is at
+  // chi2 17.8 with its reported covariance (issue 5: that covariance under the Huber loss looks optimistic),
+  // so it is held to the 10% of the end-to-end tests.
+  const Eigen::Vector3d dt = b.translation - truth.translation;
+  EXPECT_LT(dt.dot(b.covariance->bottomRightCorner<3, 3>().ldlt().solve(dt)), kChi2ThreeDof999);
+  EXPECT_LT((a.translation - truth.translation).norm(), 0.1 * truth.translation.norm());
+  EXPECT_EQ(b.num_correspondences, 600);
+  EXPECT_NEAR(b.num_inliers, a.num_inliers, 0.02 * a.num_inliers);
+}
 
 class CalibrateErrors : public ::testing::Test {
  protected:
