@@ -30,12 +30,13 @@ using testing_calibrate::TempDir;
 
 constexpr int kNumCorrespondences = 1000000;
 constexpr int kSmallNumCorrespondences = 250000;  // the first rows of the same file, for the memory slope
+                                                  // (> 100,000 inliers: both runs refine with Sampson)
 constexpr double kMaxSeconds = 60.0;
 constexpr double kMaxPeakRssBytes = 1.0e9;      // "well under 2 GB"
 constexpr double kMaxBytesPerCorrespondence = 1000.0;
 // Memory proportional to N: 4x the rows may cost at most 4x the memory, +10% for allocator and page
 // granularity (a fixed overhead only lowers the ratio; measured 3.8).
-constexpr double kMaxRssRatio = 4.4;
+constexpr double kMaxRssRatio = 1.1 * kNumCorrespondences / kSmallNumCorrespondences;
 // Accuracy at N = 10^6, 1 px: the estimate is within a few sigma of ~1e-5 rad / ~1e-4 m.
 constexpr double kMaxRotationErrorDeg = 0.005;
 constexpr double kMaxTranslationError = 1e-3;  // m, |t| ~ 1 m
@@ -73,8 +74,18 @@ ProcessRun Measure(const std::vector<std::string>& args) {
   return run;
 }
 
+// Removes the (240 MB) generated files however the test ends.
+struct RemoveFiles {
+  std::vector<std::string> paths;
+  ~RemoveFiles() {
+    for (const std::string& p : paths) std::remove(p.c_str());
+  }
+};
+
 TEST(CalibrateLarge, MillionCorrespondencesInUnderAMinute) {
   const std::string prefix = TempDir() + "/large";
+  const RemoveFiles cleanup{{prefix + ".rays", prefix + "_small.rays", prefix + ".truth.json", prefix + ".result.json",
+                             prefix + "_small.result.json"}};
   const CommandResult gen = RunCommand(std::string(NCSFM_DATAGEN_BIN) + " --family=rig --num_correspondences=" +
                                        std::to_string(kNumCorrespondences) +
                                        " --noise_px=1 --focal_px=800 --outlier_ratio=0.3 --seed=11 --out=" + prefix);
@@ -121,8 +132,6 @@ TEST(CalibrateLarge, MillionCorrespondencesInUnderAMinute) {
   EXPECT_GE(recalled, 0.99 * truth.num_inliers);
   EXPECT_LE(false_inliers, 0.01 * kNumCorrespondences);
   EXPECT_NE(big.output.find("Sampson"), std::string::npos) << big.output;
-  std::remove((prefix + ".rays").c_str());
-  std::remove((prefix + "_small.rays").c_str());
 }
 
 }  // namespace
