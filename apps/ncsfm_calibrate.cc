@@ -140,6 +140,106 @@ std::vector<int> Subsample(int n, int m, uint64_t seed) {
   return all;
 }
 
+// The flags' combinations and values; *classes from --camera_class (empty: detect).
+bool CheckFlags(std::vector<ncsfm::CameraClass>* classes, std::string* error) {
+  auto fail = [error](const std::string& message) {
+    *error = message;
+    return false;
+  };
+  if (FLAGS_rays.empty() == FLAGS_matches.empty()) {
+    return fail("give exactly one input: --rays=FILE or --matches=FILE --camera1=CAM.json (see --help)");
+  }
+  if (!FLAGS_matches.empty() && FLAGS_camera1.empty()) return fail("--matches needs --camera1=CAM.json");
+  if (FLAGS_matches.empty() && !(FLAGS_camera1.empty() && FLAGS_camera2.empty())) {
+    return fail("--camera1 / --camera2 apply to --matches only");
+  }
+  if (FLAGS_out.empty()) return fail("--out=RESULT.json is required");
+  if (!ParseClassFlag(FLAGS_camera_class, classes)) {
+    return fail("--camera_class must be auto, central, axial, x-slit or non-central (or a detailed class such as "
+                "axial-finite), got '" + FLAGS_camera_class + "'");
+  }
+  if (!(FLAGS_threshold_deg > 0.0) || !std::isfinite(FLAGS_threshold_deg) || FLAGS_threshold_deg >= 90.0) {
+    return fail("--threshold_deg must be in (0, 90)");
+  }
+  if (FLAGS_max_iterations < 1) return fail("--max_iterations must be >= 1");
+  if (FLAGS_ransac_subsample < 0) return fail("--ransac_subsample must be >= 0");
+  if (FLAGS_refine_mode != "auto" && FLAGS_refine_mode != "gold_standard" && FLAGS_refine_mode != "sampson") {
+    return fail("--refine_mode must be auto, gold_standard or sampson, got '" + FLAGS_refine_mode + "'");
+  }
+  if (FLAGS_gold_standard_max_inliers < 0) return fail("--gold_standard_max_inliers must be >= 0");
+  return true;
+}
+
+struct Refinement {
+  bool ok = false;
+  ncsfm::RefineResult result;
+  std::string message;  // for the summary and the result file
+};
+
+// Refines `pose` (cam2_from_cam1, X2 = R X1 + t, local frames) on the rows with inlier_mask[i] set.
+Refinement RefineOnInliers(const ncsfm::internal::CalibrationInput& data, const std::vector<char>& inlier_mask,
+                           ncsfm::CameraClass camera_class, const ncsfm::Rigid3d& pose) {
+  std::vector<ncsfm::Ray> in1, in2;
+  const int num_in = static_cast<int>(std::count(inlier_mask.begin(), inlier_mask.end(), 1));
+  in1.reserve(num_in);
+  in2.reserve(num_in);
+  for (size_t i = 0; i < inlier_mask.size(); ++i) {
+    if (!inlier_mask[i]) continue;
+    in1.push_back(data.rays1[i]);
+    in2.push_back(data.rays2[i]);
+  }
+  ncsfm::RefineOptions options;
+  const bool sampson =
+      FLAGS_refine_mode == "sampson" || (FLAGS_refine_mode == "auto" && num_in > FLAGS_gold_standard_max_inliers);
+  options.mode = sampson ? ncsfm::RefineMode::kSampson : ncsfm::RefineMode::kGoldStandard;
+  // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
+  options.loss = ncsfm::RobustLossType::kHuber;
+  options.loss_scale_rad = FLAGS_threshold_deg / kRadToDeg / 3.0;
+  Refinement r;
+  const ncsfm::Status status = ncsfm::RefineRelativePose(options, in1, in2, camera_class, pose, &r.result);
+  const char* mode_name = sampson ? "Sampson" : "gold standard";
+  r.ok = status.ok();
+  if (!r.ok) {
+    r.message = "refinement failed, linear estimate kept: " + status.message();
+    LOG(WARNING) << r.message;
+    return r;
+  }
+  const ncsfm::RefineResult& f = r.result;
+  r.message = std::string("refined (") + f.termination_type + ", " + std::to_string(f.num_iterations) +
+              " iterations, " + mode_name + ", " + std::to_string(num_in) + " inliers)";
+  VLOG(1) << mode_name << " refinement on " << num_in << " inliers: " << f.termination_type << " after "
+          << f.num_iterations << " iterations, cost " << f.initial_cost << " -> " << f.final_cost << " rad^2, setup "
+          << 1e3 * f.setup_time_s << " ms, solve " << 1e3 * f.solve_time_s << " ms, covariance "
+          << 1e3 * f.covariance_time_s << " ms"
+          << (f.has_covariance ? std::string() : " (no covariance: " + f.covariance_message + ")");
+  return r;
+}
+
+// The short human summary on stdout.
+void PrintSummary(const ncsfm::CalibrationResult& result, const ncsfm::RelativePoseReport& tv,
+                  const std::string& how) {
+  const ncsfm::Rigid3d pose = result.cam2_from_cam1();
+  std::printf("class: %s (%dx%d essential matrix)\n", ncsfm::CameraClassName(tv.camera_class), tv.essential_size,
+              tv.essential_size);
+  std::printf("inliers: %d of %d\n", result.num_inliers, result.num_correspondences);
+  std::printf("rotation (cam2_from_cam1, X2 = R X1 + t):\n");
+  for (int r = 0; r < 3; ++r) {
+    std::printf("  [% .6f % .6f % .6f]   t%c = % .6f\n", pose.rotation(r, 0), pose.rotation(r, 1),
+                pose.rotation(r, 2), "xyz"[r], pose.translation(r));
+  }
+  if (!result.unobservable.empty()) {
+    std::printf("not observable:");
+    for (const std::string& u : result.unobservable) std::printf(" %s", u.c_str());
+    std::printf("\n");
+  }
+  std::printf("RMS angular error over inliers: %.4f deg\n", result.rms_angular_error_deg);
+  std::printf("%s\n", how.c_str());
+  const auto ms = [&result](const char* stage) { return result.timings_ms.at(stage); };
+  std::printf("time: %.1f ms (read %.1f, estimate %.1f, score %.1f, refine %.1f)\n", ms("total"), ms("read"),
+              ms("estimate"), ms("score"), ms("refine"));
+  std::printf("result written to %s\n", FLAGS_out.c_str());
+}
+
 bool HasArgument(int argc, char** argv, const std::string& flag) {
   for (int i = 1; i < argc; ++i) {
     if (argv[i] == flag || argv[i] == flag.substr(1)) return true;
@@ -189,28 +289,8 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
 
   if (argc > 1) return usage_error(std::string("unexpected argument '") + argv[1] + "'");
-  if (FLAGS_rays.empty() == FLAGS_matches.empty()) {
-    return usage_error("give exactly one input: --rays=FILE or --matches=FILE --camera1=CAM.json (see --help)");
-  }
-  if (!FLAGS_matches.empty() && FLAGS_camera1.empty()) return usage_error("--matches needs --camera1=CAM.json");
-  if (FLAGS_matches.empty() && !(FLAGS_camera1.empty() && FLAGS_camera2.empty())) {
-    return usage_error("--camera1 / --camera2 apply to --matches only");
-  }
-  if (FLAGS_out.empty()) return usage_error("--out=RESULT.json is required");
   std::vector<ncsfm::CameraClass> classes;
-  if (!ParseClassFlag(FLAGS_camera_class, &classes)) {
-    return usage_error("--camera_class must be auto, central, axial, x-slit or non-central (or a detailed "
-                       "class such as axial-finite), got '" + FLAGS_camera_class + "'");
-  }
-  if (!(FLAGS_threshold_deg > 0.0) || !std::isfinite(FLAGS_threshold_deg) || FLAGS_threshold_deg >= 90.0) {
-    return usage_error("--threshold_deg must be in (0, 90)");
-  }
-  if (FLAGS_max_iterations < 1) return usage_error("--max_iterations must be >= 1");
-  if (FLAGS_ransac_subsample < 0) return usage_error("--ransac_subsample must be >= 0");
-  if (FLAGS_refine_mode != "auto" && FLAGS_refine_mode != "gold_standard" && FLAGS_refine_mode != "sampson") {
-    return usage_error("--refine_mode must be auto, gold_standard or sampson, got '" + FLAGS_refine_mode + "'");
-  }
-  if (FLAGS_gold_standard_max_inliers < 0) return usage_error("--gold_standard_max_inliers must be >= 0");
+  if (!CheckFlags(&classes, &error)) return usage_error(error);
 
   const std::string& input_name = FLAGS_rays.empty() ? FLAGS_matches : FLAGS_rays;
   ncsfm::internal::CalibrationInput data;
@@ -316,43 +396,15 @@ int main(int argc, char** argv) {
   unsigned unobservable = best.unobservable;
   if (FLAGS_refine) {
     const auto refine_start = std::chrono::steady_clock::now();
-    std::vector<ncsfm::Ray> in1, in2;
-    const int num_in = static_cast<int>(std::count(inlier_mask.begin(), inlier_mask.end(), 1));
-    in1.reserve(num_in);
-    in2.reserve(num_in);
-    for (int i = 0; i < n; ++i) {
-      if (!inlier_mask[i]) continue;
-      in1.push_back(data.rays1[i]);
-      in2.push_back(data.rays2[i]);
-    }
-    ncsfm::RefineOptions refine_options;
-    const bool sampson = FLAGS_refine_mode == "sampson" ||
-                         (FLAGS_refine_mode == "auto" && num_in > FLAGS_gold_standard_max_inliers);
-    refine_options.mode = sampson ? ncsfm::RefineMode::kSampson : ncsfm::RefineMode::kGoldStandard;
-    // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
-    refine_options.loss = ncsfm::RobustLossType::kHuber;
-    refine_options.loss_scale_rad = threshold_rad / 3.0;
-    ncsfm::RefineResult refined;
-    const ncsfm::Status rs = ncsfm::RefineRelativePose(refine_options, in1, in2, tv.camera_class, pose, &refined);
-    const char* mode_name = sampson ? "Sampson" : "gold standard";
-    if (rs.ok()) {
-      pose = refined.cam2_from_cam1;
-      unobservable |= refined.unobservable;
-      if (refined.has_covariance) covariance = refined.covariance.covariance;
-      refine_message = std::string("refined (") + refined.termination_type + ", " +
-                       std::to_string(refined.num_iterations) + " iterations, " + mode_name + ", " +
-                       std::to_string(num_in) + " inliers)";
-      VLOG(1) << mode_name << " refinement on " << num_in << " inliers: " << refined.termination_type << " after "
-              << refined.num_iterations << " iterations, cost " << refined.initial_cost << " -> "
-              << refined.final_cost << " rad^2, setup " << 1e3 * refined.setup_time_s << " ms, solve "
-              << 1e3 * refined.solve_time_s << " ms, covariance " << 1e3 * refined.covariance_time_s << " ms"
-              << (refined.has_covariance ? std::string() : " (no covariance: " + refined.covariance_message + ")");
+    const Refinement refined = RefineOnInliers(data, inlier_mask, tv.camera_class, pose);
+    refine_message = refined.message;
+    if (refined.ok) {
+      pose = refined.result.cam2_from_cam1;
+      unobservable |= refined.result.unobservable;
+      if (refined.result.has_covariance) covariance = refined.result.covariance.covariance;
       // Inliers re-decided under the refined pose.
       const int count = score(pose);
       VLOG(1) << "inliers under the refined pose: " << count;
-    } else {
-      refine_message = "refinement failed, linear estimate kept: " + rs.message();
-      LOG(WARNING) << refine_message;
     }
     refine_ms = MillisecondsSince(refine_start);
   }
@@ -400,23 +452,6 @@ int main(int argc, char** argv) {
   VLOG(1) << "timings (ms): read " << read_ms << ", estimate " << estimate_ms << ", score " << score_ms
           << ", refine " << refine_ms << ", total " << result.timings_ms["total"];
 
-  std::printf("class: %s (%dx%d essential matrix)\n", ncsfm::CameraClassName(tv.camera_class), tv.essential_size,
-              tv.essential_size);
-  std::printf("inliers: %d of %d\n", result.num_inliers, result.num_correspondences);
-  std::printf("rotation (cam2_from_cam1, X2 = R X1 + t):\n");
-  for (int r = 0; r < 3; ++r) {
-    std::printf("  [% .6f % .6f % .6f]   t%c = % .6f\n", pose.rotation(r, 0), pose.rotation(r, 1),
-                pose.rotation(r, 2), "xyz"[r], pose.translation(r));
-  }
-  if (!result.unobservable.empty()) {
-    std::printf("not observable:");
-    for (const std::string& u : result.unobservable) std::printf(" %s", u.c_str());
-    std::printf("\n");
-  }
-  std::printf("RMS angular error over inliers: %.4f deg\n", result.rms_angular_error_deg);
-  std::printf("%s, %s\n", estimate_message.c_str(), refine_message.c_str());
-  std::printf("time: %.1f ms (read %.1f, estimate %.1f, score %.1f, refine %.1f)\n", result.timings_ms["total"],
-              read_ms, estimate_ms, score_ms, refine_ms);
-  std::printf("result written to %s\n", FLAGS_out.c_str());
+  PrintSummary(result, tv, estimate_message + ", " + refine_message);
   return 0;
 }
