@@ -1,0 +1,139 @@
+#include "data_gen/model_camera.h"
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ncsfm/camera/fisheye.h"
+#include "ncsfm/camera/pinhole.h"
+#include "ncsfm/camera/rig.h"
+#include "ncsfm/util/random.h"
+
+namespace ncsfm {
+namespace {
+
+constexpr double kRayTol = 1e-9;  // rad / m: closed-form and iterative projections, round-off
+constexpr int kTrials = 300;
+
+std::shared_ptr<const CameraModel> Fisheye() {
+  FisheyeParams p;
+  p.width = p.height = 801;
+  p.fx = p.fy = 250;
+  p.cx = p.cy = 400;
+  p.k1 = 0.01;
+  std::string error;
+  return FisheyeModel::Create(p, &error);
+}
+
+std::unique_ptr<CameraModel> Pinhole() {
+  PinholeParams p;
+  p.width = p.height = 800;
+  p.fx = p.fy = 400;
+  p.cx = p.cy = 399.5;
+  p.k1 = -0.01;
+  std::string error;
+  return PinholeModel::Create(p, &error);
+}
+
+// Pinholes at `centres`, all looking along +z.
+std::shared_ptr<const CameraModel> Rig(const std::vector<Eigen::Vector3d>& centres) {
+  std::vector<std::unique_ptr<CameraModel>> cameras;
+  std::vector<Rigid3d> cams_from_rig;
+  for (const Eigen::Vector3d& c : centres) {
+    cameras.push_back(Pinhole());
+    cams_from_rig.push_back(Rigid3d(Eigen::Matrix3d::Identity(), -c));
+  }
+  std::string error;
+  std::shared_ptr<const CameraModel> rig =
+      RigModel::Create(std::move(cameras), cams_from_rig, RigClassOptions(), &error);
+  EXPECT_NE(rig, nullptr) << error;
+  return rig;
+}
+
+void ExpectSameRay(const Ray& a, const Ray& b) {
+  EXPECT_LT((a.origin - b.origin).norm(), kRayTol);
+  EXPECT_LT((a.direction - b.direction).norm(), kRayTol);
+}
+
+TEST(ModelWorldCamera, RaysAreTheModelsRaysOfThePixels) {
+  std::string error;
+  const auto camera = ModelWorldCamera::Create(Fisheye(), Eigen::Vector3d::UnitZ(), &error);
+  ASSERT_NE(camera, nullptr) << error;
+  EXPECT_EQ(camera->camera_class(), CameraClass::kCentralFinite);
+  EXPECT_TRUE(camera->HasPixelModel());
+  ASSERT_NE(camera->camera_model(), nullptr);
+  Random rng(3);
+  int seen = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(1.0, 9.0);
+    Ray ray;
+    if (!camera->RayThrough(point, nullptr, &rng, &ray)) continue;
+    ++seen;
+    // The ray passes through the point, from the centre, towards it.
+    EXPECT_LT(ray.direction.cross(point - ray.origin).norm(), kRayTol * point.norm());
+    EXPECT_GT(ray.direction.dot(point - ray.origin), 0.0);
+    Eigen::Vector2d pixel;
+    ASSERT_TRUE(camera->Project(ray, &pixel));
+    Ray back;
+    ASSERT_TRUE(camera->camera_model()->PixelToRay(pixel, &back));
+    ExpectSameRay(back, ray);
+  }
+  // The fisheye sees 97 deg off axis along the image axes: most of the sphere's front and some behind.
+  EXPECT_GT(seen, kTrials / 3);
+  EXPECT_LT(seen, kTrials);
+  Ray ray;
+  EXPECT_FALSE(camera->RayThrough(Eigen::Vector3d(0, 0, -5), nullptr, &rng, &ray));        // behind
+  EXPECT_FALSE(camera->RayThrough(Eigen::Vector3d(0, 0, 0.1), nullptr, &rng, &ray));       // too close
+  EXPECT_FALSE(camera->RayThrough(Eigen::Vector3d(NAN, 0, 1), nullptr, &rng, &ray));       // not finite
+}
+
+TEST(ModelWorldCamera, RigChoosesAmongTheCamerasThatSeeAndReusesTheSameCamera) {
+  const std::vector<Eigen::Vector3d> centres = {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(-0.3, 0.1, 0),
+                                                Eigen::Vector3d(0, -0.2, 0.1)};
+  std::string error;
+  const auto camera = ModelWorldCamera::Create(Rig(centres), std::nullopt, &error);
+  ASSERT_NE(camera, nullptr) << error;
+  EXPECT_EQ(camera->camera_class(), CameraClass::kNonCentral);
+  Random rng(5);
+  std::vector<int> used(centres.size(), 0);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d point(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(4, 8));
+    Ray ray;
+    ASSERT_TRUE(camera->RayThrough(point, nullptr, &rng, &ray)) << point.transpose();
+    int k = -1;
+    for (size_t i = 0; i < centres.size(); ++i) {
+      if ((ray.origin - centres[i]).norm() < kRayTol) k = static_cast<int>(i);
+    }
+    ASSERT_GE(k, 0) << ray.origin.transpose();
+    ++used[k];
+    // A nearby point with this ray as `reuse` is seen by the same camera.
+    Ray noisy;
+    ASSERT_TRUE(camera->RayThrough(point + Eigen::Vector3d(0.01, -0.01, 0.0), &ray, &rng, &noisy));
+    EXPECT_LT((noisy.origin - ray.origin).norm(), kRayTol);
+    Eigen::Vector2d pixel;
+    ASSERT_TRUE(camera->Project(ray, &pixel));
+    Ray back;
+    ASSERT_TRUE(camera->camera_model()->PixelToRay(pixel, &back));
+    ExpectSameRay(back, ray);
+  }
+  for (int u : used) EXPECT_GT(u, kTrials / 10);  // every camera is drawn
+  // A ray that is not one of the model's (another direction from a centre) has no pixel.
+  Eigen::Vector2d pixel;
+  EXPECT_FALSE(camera->Project(Ray(centres[0], Eigen::Vector3d(0, 0, -1)), &pixel));
+}
+
+TEST(ModelWorldCamera, RefusesAModelWhoseFrameIsNotItsCanonicalFrame) {
+  std::string error;
+  // Two centres: an axial rig whose axis is not the z axis.
+  EXPECT_EQ(ModelWorldCamera::Create(Rig({Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(-0.3, 0, 0)}), std::nullopt,
+                                     &error),
+            nullptr);
+  EXPECT_NE(error.find("not the canonical frame of its class (axial-finite)"), std::string::npos) << error;
+  EXPECT_EQ(ModelWorldCamera::Create(nullptr, std::nullopt, &error), nullptr);
+}
+
+}  // namespace
+}  // namespace ncsfm
