@@ -88,7 +88,9 @@ TEST(CalibrateLarge, MillionCorrespondencesInUnderAMinute) {
                              prefix + "_small.result.json"}};
   const CommandResult gen = RunCommand(std::string(NCSFM_DATAGEN_BIN) + " --family=rig --num_correspondences=" +
                                        std::to_string(kNumCorrespondences) +
-                                       " --noise_px=1 --focal_px=800 --outlier_ratio=0.3 --seed=11 --out=" + prefix);
+                                       " --noise_px=1 --focal_px=800 --outlier_ratio=0.3 --seed=11" +
+                                       // the class is checked on the result
+                                       " --verify_class=false --out=" + prefix);
   ASSERT_EQ(gen.exit_code, 0) << gen.output;
   // The same file cut after its first kSmallNumCorrespondences rows (metadata and comments are '#' lines).
   {
