@@ -14,3 +14,6 @@ ncsfm_add_test(NAME essential_central_8pt SRCS essential_central_8pt_test.cc
   LINK_LIBS ncsfm_solvers ncsfm_pose ncsfm_testing opengv)
 ncsfm_add_test(NAME essential_central_infinite_4pt SRCS essential_central_infinite_4pt_test.cc
   LINK_LIBS ncsfm_solvers ncsfm_pose ncsfm_testing)
+# Minimal non-linear solvers.
+ncsfm_add_test(NAME generalized_relative_pose_6pt SRCS generalized_relative_pose_6pt_test.cc
+  LINK_LIBS ncsfm_solvers ncsfm_testing opengv)

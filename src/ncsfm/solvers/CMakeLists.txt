@@ -10,4 +10,6 @@ ncsfm_add_library(NAME ncsfm_solvers
     # Central cameras (finite and infinite centre).
     essential_central_8pt.cc
     essential_central_infinite_4pt.cc
+    # Minimal non-linear solvers (RANSAC hypotheses).
+    generalized_relative_pose_6pt.cc
   PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry)

@@ -1,0 +1,395 @@
+#include "ncsfm/solvers/generalized_relative_pose_6pt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include "ncsfm/util/random.h"
+
+namespace ncsfm {
+namespace {
+
+
+constexpr int kMinimal = 6;
+// Two correspondences closer than this (normalised lines, both views) are the same ray pair.
+constexpr double kDuplicateTol = 1e-12;
+// A view is central if its rays pass through one point to within this (relative to the line scale).
+constexpr double kCentralTol = 1e-10;
+// A root is isolated if the smallest singular value of the column-equilibrated Jacobian of the full
+// system exceeds this fraction of the largest (a curve of roots gives ~1e-16).
+constexpr double kIsolatedRootTol = 1e-10;
+// Two solutions are the same if their rotations differ by less than this (rad) and their translations by
+// less than this times (1 + |t|).
+constexpr double kDedupeTol = 1e-6;
+// A descent that comes this close (rad) to a root found from an earlier start is stopped there.
+constexpr double kSameBasinTol = 1e-5;
+// Levenberg-Marquardt damping bounds (relative to diag(J^T J)) and the step size counted as converged.
+constexpr double kInitialDamping = 1e-4;
+constexpr double kMaxDamping = 1e8;
+constexpr double kConvergedStep = 1e-13;
+constexpr int kPolishIterations = 4;
+
+struct Correspondences {
+  std::vector<Eigen::Vector3d> a1, b1, a2, b2;
+  int size() const { return static_cast<int>(a1.size()); }
+};
+
+Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-300) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+// Rows of the system at rotation R: A t + c = 0 (A: N x 3, c: N).
+void BuildLinearSystem(const Correspondences& d, const Eigen::Matrix3d& R, Eigen::MatrixX3d* A, Eigen::VectorXd* c,
+                       std::vector<Eigen::Vector3d>* u, std::vector<Eigen::Vector3d>* v) {
+  const int n = d.size();
+  A->resize(n, 3);
+  c->resize(n);
+  u->resize(n);
+  v->resize(n);
+  for (int i = 0; i < n; ++i) {
+    (*u)[i] = R * d.a1[i];
+    (*v)[i] = R * d.b1[i];
+    A->row(i) = d.a2[i].cross((*u)[i]).transpose();  // -(R a1 x a2)
+    (*c)(i) = d.a2[i].dot((*v)[i]) + d.b2[i].dot((*u)[i]);
+  }
+}
+
+// d(row residual)/dw for the perturbation R <- exp([w]x) R at translation t.
+void RotationJacobian(const Correspondences& d, const std::vector<Eigen::Vector3d>& u,
+                      const std::vector<Eigen::Vector3d>& v, const Eigen::Vector3d& t, Eigen::MatrixX3d* G) {
+  const int n = d.size();
+  G->resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d g = d.a2[i].dot(u[i]) * t - t.dot(u[i]) * d.a2[i] + v[i].cross(d.a2[i]) + u[i].cross(d.b2[i]);
+    G->row(i) = g.transpose();
+  }
+}
+
+// The variable-projection state at one rotation: t(R) is the least-squares solution of A t + c = 0.
+struct Projected {
+  Eigen::Vector3d t;
+  Eigen::VectorXd rho;     // A t + c
+  Eigen::MatrixX3d J;      // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
+  double cost = std::numeric_limits<double>::infinity();
+  bool ok = false;
+};
+
+Projected Project(const Correspondences& d, const Eigen::Matrix3d& R) {
+  Projected p;
+  Eigen::MatrixX3d A, G;
+  Eigen::VectorXd c;
+  std::vector<Eigen::Vector3d> u, v;
+  BuildLinearSystem(d, R, &A, &c, &u, &v);
+  const Eigen::Matrix3d AtA = A.transpose() * A;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(AtA);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) return p;
+  p.t = ldlt.solve(-(A.transpose() * c));
+  p.rho = A * p.t + c;
+  RotationJacobian(d, u, v, p.t, &G);
+  p.J = G - A * ldlt.solve(A.transpose() * G);
+  p.cost = p.rho.squaredNorm();
+  p.ok = std::isfinite(p.cost) && p.t.allFinite();
+  return p;
+}
+
+struct Descent {
+  Eigen::Matrix3d R;
+  bool converged = false;  // step or gradient vanished (not: ran out of iterations / damping)
+  bool stopped_at_known_root = false;
+};
+
+Descent LevenbergMarquardt(const Correspondences& d, const Eigen::Matrix3d& start, int max_iterations,
+                           const std::vector<Rigid3d>& known) {
+  Descent out;
+  out.R = start;
+  Projected p = Project(d, out.R);
+  if (!p.ok) return out;
+  double mu = kInitialDamping;
+  for (int it = 0; it < max_iterations; ++it) {
+    const Eigen::Matrix3d H = p.J.transpose() * p.J;
+    const Eigen::Vector3d g = p.J.transpose() * p.rho;
+    if (p.cost == 0.0 || g.norm() <= 1e-15 * std::sqrt(H.trace() * p.cost)) {
+      out.converged = true;
+      return out;
+    }
+    bool accepted = false;
+    Eigen::Vector3d step;
+    while (mu <= kMaxDamping) {
+      Eigen::Matrix3d damped = H;
+      damped.diagonal() += mu * (H.diagonal().array() + 1e-12 * H.trace()).matrix();
+      step = damped.ldlt().solve(-g);
+      const Eigen::Matrix3d R_new = ExpSO3(step) * out.R;
+      Projected q = Project(d, R_new);
+      if (q.ok && q.cost < p.cost) {
+        out.R = R_new;
+        p = std::move(q);
+        mu = std::max(mu * 0.1, 1e-12);
+        accepted = true;
+        break;
+      }
+      mu *= 10.0;
+    }
+    if (!accepted) {
+      // No descent direction left: a (local) minimum to machine precision.
+      out.converged = true;
+      return out;
+    }
+    if (step.norm() < kConvergedStep) {
+      out.converged = true;
+      return out;
+    }
+    for (const Rigid3d& root : known) {
+      if (RotationAngleBetween(root.rotation, out.R) < kSameBasinTol) {
+        out.stopped_at_known_root = true;
+        return out;
+      }
+    }
+  }
+  return out;
+}
+
+// Full residual and Jacobian in (w, t).
+void FullSystem(const Correspondences& d, const Rigid3d& pose, Eigen::VectorXd* r, Eigen::Matrix<double, -1, 6>* J) {
+  Eigen::MatrixX3d A, G;
+  Eigen::VectorXd c;
+  std::vector<Eigen::Vector3d> u, v;
+  BuildLinearSystem(d, pose.rotation, &A, &c, &u, &v);
+  RotationJacobian(d, u, v, pose.translation, &G);
+  *r = A * pose.translation + c;
+  J->resize(d.size(), 6);
+  J->leftCols<3>() = G;
+  J->rightCols<3>() = A;
+}
+
+// Gauss-Newton on (w, t) (Newton for N = 6). Returns false if it produced non-finite values.
+bool Polish(const Correspondences& d, Rigid3d* pose) {
+  Eigen::VectorXd r;
+  Eigen::Matrix<double, -1, 6> J;
+  for (int it = 0; it < kPolishIterations; ++it) {
+    FullSystem(d, *pose, &r, &J);
+    const Eigen::Matrix<double, 6, 1> step = J.colPivHouseholderQr().solve(-r);
+    if (!step.allFinite()) return false;
+    Rigid3d next(ExpSO3(step.head<3>()) * pose->rotation, pose->translation + step.tail<3>());
+    Eigen::VectorXd r_next;
+    Eigen::Matrix<double, -1, 6> J_next;
+    FullSystem(d, next, &r_next, &J_next);
+    if (!(r_next.squaredNorm() <= r.squaredNorm())) break;
+    *pose = next;
+    if (step.norm() < 1e-15 * (1.0 + pose->translation.norm())) break;
+  }
+  return pose->rotation.allFinite() && pose->translation.allFinite();
+}
+
+bool IsIsolated(const Correspondences& d, const Rigid3d& pose) {
+  Eigen::VectorXd r;
+  Eigen::Matrix<double, -1, 6> J;
+  FullSystem(d, pose, &r, &J);
+  for (int k = 0; k < 6; ++k) {
+    const double n = J.col(k).norm();
+    if (!(n > 0.0)) return false;
+    J.col(k) /= n;
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix<double, -1, 6>> svd(J);
+  const Eigen::Matrix<double, 6, 1> s = svd.singularValues();
+  return s(5) > kIsolatedRootTol * s(0);
+}
+
+// True if all lines pass through one finite point (least squares on b = a x c), or are all parallel.
+bool IsCentral(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    N += Eigen::Matrix3d::Identity() - a[i] * a[i].transpose();  // [a]x^T [a]x for |a| = 1
+    rhs += a[i].cross(b[i]) * -1.0;                               // [a]x^T b = -a x b
+    scale = std::max(scale, b[i].norm());
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(N);
+  if (eig.eigenvalues()(0) < 1e-12 * static_cast<double>(a.size())) return true;  // all parallel
+  const Eigen::Vector3d centre = N.ldlt().solve(rhs);
+  for (size_t i = 0; i < a.size(); ++i) {
+    if ((a[i].cross(centre) - b[i]).norm() > kCentralTol * (scale + centre.norm())) return false;
+  }
+  return true;
+}
+
+bool HasDuplicate(const Correspondences& d) {
+  auto same = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& a2,
+                 const Eigen::Vector3d& b2) {
+    const double s = 1.0 + b.norm();
+    return (a - a2).norm() <= kDuplicateTol * s && (b - b2).norm() <= kDuplicateTol * s;
+  };
+  for (int i = 0; i < d.size(); ++i) {
+    for (int j = i + 1; j < d.size(); ++j) {
+      if (same(d.a1[i], d.b1[i], d.a1[j], d.b1[j]) && same(d.a2[i], d.b2[i], d.a2[j], d.b2[j])) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool GeneralizedRelativePose6ptOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (num_start_sets < 0) return fail("num_start_sets must be >= 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(root_tolerance > 0.0) || !std::isfinite(root_tolerance)) return fail("root_tolerance must be > 0 and finite");
+  return true;
+}
+
+namespace internal {
+
+std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets) {
+  // The octahedral group: signed permutation matrices with determinant +1.
+  std::vector<Eigen::Matrix3d> group;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& p : perms) {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) m(r, p[r]) = (signs >> r) & 1 ? -1.0 : 1.0;
+      if (m.determinant() > 0.0) group.push_back(m);
+    }
+  }
+  // Offsets of the further sets: first rotations near the group's deepest holes (60 deg about a
+  // 3-fold axis, 45 deg about a 4-fold axis, 45 deg about a 2-fold axis), then fixed pseudo-random ones.
+  std::vector<Eigen::Matrix3d> offsets = {
+      Eigen::Matrix3d::Identity(),
+      Eigen::AngleAxisd(M_PI / 3.0, Eigen::Vector3d(1, 1, 1).normalized()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI / 4.0, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI / 4.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix()};
+  Random rng(6);
+  while (static_cast<int>(offsets.size()) < num_start_sets) offsets.push_back(rng.UniformRotation());
+  std::vector<Eigen::Matrix3d> starts;
+  starts.reserve(24 * std::max(0, num_start_sets));
+  for (int k = 0; k < num_start_sets; ++k) {
+    for (const Eigen::Matrix3d& g : group) starts.push_back(g * offsets[k]);
+  }
+  return starts;
+}
+
+}  // namespace internal
+
+Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& options,
+                                  const std::vector<PluckerLine>& lines1, const std::vector<PluckerLine>& lines2,
+                                  std::vector<Rigid3d>* solutions) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    solutions->clear();
+    return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+  }
+  std::vector<Eigen::Matrix3d> starts;
+  if (lines1.size() == lines2.size()) {
+    // First start: the rotation that best aligns the ray directions (exact for distant points).
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < lines1.size(); ++i) {
+      const double n1 = lines1[i].direction().norm(), n2 = lines2[i].direction().norm();
+      if (n1 > 0.0 && n2 > 0.0) H += lines2[i].direction() * lines1[i].direction().transpose() / (n1 * n2);
+    }
+    if (H.allFinite() && H.norm() > 0.0) starts.push_back(ProjectToSO3(H));
+  }
+  for (const Eigen::Matrix3d& r : internal::GeneralizedRelativePose6ptStarts(options.num_start_sets)) {
+    starts.push_back(r);
+  }
+  return internal::GeneralizedRelativePose6ptFromStarts(options, lines1, lines2, starts, solutions);
+}
+
+namespace internal {
+
+Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
+                                            const std::vector<PluckerLine>& lines1,
+                                            const std::vector<PluckerLine>& lines2,
+                                            const std::vector<Eigen::Matrix3d>& starts,
+                                            std::vector<Rigid3d>* solutions) {
+  solutions->clear();
+  std::string error;
+  if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+  if (lines1.size() != lines2.size()) {
+    return Status(StatusCode::kInvalidArgument, "lines1 and lines2 differ in size");
+  }
+  const int n = static_cast<int>(lines1.size());
+  if (n < kMinimal) {
+    return Status(StatusCode::kUnderdetermined, std::to_string(n) + " correspondences; the 6-point solver needs 6");
+  }
+  Correspondences d;
+  for (const std::vector<PluckerLine>* lines : {&lines1, &lines2}) {
+    for (const PluckerLine& l : *lines) {
+      if (!l.direction().allFinite() || !l.moment().allFinite()) {
+        return Status(StatusCode::kInvalidArgument, "non-finite line coordinate");
+      }
+      if (!(l.direction().norm() > 0.0)) return Status(StatusCode::kInvalidArgument, "line at infinity (a = 0)");
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const PluckerLine l1 = lines1[i].Normalized(), l2 = lines2[i].Normalized();
+    d.a1.push_back(l1.direction());
+    d.b1.push_back(l1.moment());
+    d.a2.push_back(l2.direction());
+    d.b2.push_back(l2.moment());
+  }
+  if (HasDuplicate(d)) return Status(StatusCode::kDegenerate, "two correspondences are the same ray pair");
+  if (IsCentral(d.a1, d.b1) || IsCentral(d.a2, d.b2)) {
+    return Status(StatusCode::kDegenerate,
+                  "all rays of a view pass through one point (central data): the scale of t is not observable");
+  }
+
+  struct Found {
+    Rigid3d pose;
+    double cost;
+  };
+  std::vector<Found> found;
+  std::vector<Rigid3d> known;
+  int non_isolated = 0;
+  for (const Eigen::Matrix3d& start : starts) {
+    const Descent descent = LevenbergMarquardt(d, start, options.max_iterations, known);
+    if (descent.stopped_at_known_root) continue;
+    if (n > kMinimal && !descent.converged) continue;
+    const Projected p = Project(d, descent.R);
+    if (!p.ok || !p.t.allFinite()) continue;
+    Rigid3d pose(descent.R, p.t);
+    if (!Polish(d, &pose)) continue;
+    Eigen::VectorXd r;
+    Eigen::Matrix<double, -1, 6> J;
+    FullSystem(d, pose, &r, &J);
+    if (n == kMinimal && !(r.lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
+      continue;
+    }
+    bool duplicate = false;
+    for (const Found& f : found) {
+      if (RotationAngleBetween(f.pose.rotation, pose.rotation) < kDedupeTol &&
+          (f.pose.translation - pose.translation).norm() < kDedupeTol * (1.0 + pose.translation.norm())) {
+        duplicate = true;
+        break;
+      }
+    }
+    if (duplicate) continue;
+    known.push_back(pose);
+    if (!IsIsolated(d, pose)) {
+      ++non_isolated;
+      continue;
+    }
+    found.push_back({pose, r.squaredNorm()});
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Found& x, const Found& y) { return x.cost < y.cost; });
+  for (const Found& f : found) solutions->push_back(f.pose);
+  if (!solutions->empty()) return Status::Ok();
+  if (non_isolated > 0) {
+    return Status(StatusCode::kDegenerate, "only non-isolated roots (a continuum of poses fits the data)");
+  }
+  return Status(StatusCode::kNoSolution, "no start rotation converged to a root");
+}
+
+}  // namespace internal
+
+}  // namespace ncsfm

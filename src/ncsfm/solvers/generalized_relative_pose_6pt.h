@@ -1,0 +1,77 @@
+#ifndef NCSFM_SOLVERS_GENERALIZED_RELATIVE_POSE_6PT_H_
+#define NCSFM_SOLVERS_GENERALIZED_RELATIVE_POSE_6PT_H_
+
+#include <string>
+#include <vector>
+
+#include "ncsfm/geometry/plucker_line.h"
+#include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/util/status.h"
+
+namespace ncsfm {
+
+// Generalised relative pose from 6 (minimal) or more Plücker ray pairs of a NON-CENTRAL camera: the
+// problem of Stewénius, Nistér, Oskarsson and Åström 2005 (64 complex solutions), solved NUMERICALLY.
+//
+// Pose convention: every solution is cam2_from_cam1, X2 = R X1 + t, with lines1 in view 1's frame and
+// lines2 in view 2's frame, Sturm lines (b = a x p). Each correspondence gives one equation
+// (generalized_essential.h, E = -[t]x R):
+//   L2^T [[E, R], [R, 0]] L1 = -t . (R a1 x a2) + a2 . R b1 + b2 . R a1 = 0,
+// i.e. a row m(R) of the N x 4 system M(R) [t; 1] = 0, linear in t for fixed R.
+//
+// Method (variable projection): for a rotation R, t(R) is the least-squares solution of M(R) [t; 1] = 0,
+// and the residual rho(R) = M(R) [t(R); 1] vanishes exactly at the solutions. Levenberg-Marquardt on R
+// (multiplicative updates R <- exp([w]x) R, so no chart singularity at any angle, 180 deg included;
+// Kaufman's Jacobian of the projected residual) runs from a deterministic set of start rotations: the
+// rotation that best aligns the ray directions (exact for distant points), then `num_start_sets` copies
+// of the 24-rotation octahedral group, each turned by a fixed offset. Converged points are polished by
+// Gauss-Newton on (R, t) jointly (Newton on the square 6 x 6 system when N = 6) and deduplicated.
+//
+// ALL REAL SOLUTIONS ARE NOT GUARANTEED: the solver returns the real roots reachable from its starts.
+// On noiseless random problems (tests/solvers/generalized_relative_pose_6pt_test.cc: rotations up to
+// 180 deg, random rigs, x-slits, pushbrooms, axial cameras, random rays; ~10-17 real roots each) the true
+// pose was among the returned solutions in 87% of the problems with the default options (74% axial to
+// 100% axial-infinite): the misses are roots within ~1 deg of another real root. OpenGV's algebraic
+// sixpt found 95% of the same rigs. Cost: about 30 us per start (~3 ms with the defaults).
+//
+// N = 6: the solutions are the isolated roots (max |row residual| <= root_tolerance); a root where the
+// 6 x 6 Jacobian is singular (a curve of solutions, e.g. rays all through one point) is not returned.
+// N > 6: least squares of the same algebraic residual; the distinct converged local minima are returned,
+// lowest cost first (with exact data the true pose has cost 0 and comes first).
+//
+// Returns Ok with *solutions (cleared first) holding at least one pose, or, with *solutions empty:
+//   kInvalidArgument  sizes differ, a non-finite coordinate, a zero direction (line at infinity), options;
+//   kUnderdetermined  fewer than 6 correspondences;
+//   kDegenerate       two correspondences are the same pair of lines (the sample carries 5 equations), or
+//                     every ray of a view passes through one point (central data: the scale of t is not
+//                     observable, use the central solver), or only non-isolated roots were found;
+//   kNoSolution       no start converged to a root.
+// Lines are normalised internally (|a| = 1); they need not be unit.
+struct GeneralizedRelativePose6ptOptions {
+  // Starts: the rotation aligning the ray directions (Procrustes; exact for distant points), then
+  // num_start_sets x 24 fixed rotations (0: the direction-aligning start alone, for RANSAC).
+  int num_start_sets = 4;
+  int max_iterations = 40;        // Levenberg-Marquardt iterations per start
+  double root_tolerance = 1e-8;   // max |row residual| / (1 + |t|) of an accepted minimal-case root
+
+  bool IsValid(std::string* error) const;
+};
+
+Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& options,
+                                  const std::vector<PluckerLine>& lines1, const std::vector<PluckerLine>& lines2,
+                                  std::vector<Rigid3d>* solutions);
+
+namespace internal {
+// The deterministic start rotations: 24 per set (set 0 is the octahedral group itself).
+std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets);
+// The solver from the given start rotations (cam2_from_cam1 rotations) instead of the fixed set.
+Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
+                                            const std::vector<PluckerLine>& lines1,
+                                            const std::vector<PluckerLine>& lines2,
+                                            const std::vector<Eigen::Matrix3d>& starts,
+                                            std::vector<Rigid3d>* solutions);
+}  // namespace internal
+
+}  // namespace ncsfm
+
+#endif  // NCSFM_SOLVERS_GENERALIZED_RELATIVE_POSE_6PT_H_
