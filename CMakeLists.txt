@@ -60,9 +60,9 @@ find_package(nlohmann_json 3 REQUIRED)
 if(NCSFM_BUILD_APPS OR NCSFM_BUILD_TESTS)
   find_package(gflags REQUIRED)
 endif()
-if(NCSFM_BUILD_TESTS OR NCSFM_BUILD_BENCHMARKS)
-  find_package(opengv REQUIRED)
-endif()
+# OpenGV: the library's five-point solver (solvers/central_relative_pose_5pt.cc); tests and benchmarks
+# compare against it.
+find_package(opengv REQUIRED)
 if(NCSFM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

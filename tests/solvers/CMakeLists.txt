@@ -17,3 +17,5 @@ ncsfm_add_test(NAME essential_central_infinite_4pt SRCS essential_central_infini
 # Minimal non-linear solvers.
 ncsfm_add_test(NAME generalized_relative_pose_6pt SRCS generalized_relative_pose_6pt_test.cc
   LINK_LIBS ncsfm_solvers ncsfm_testing opengv)
+ncsfm_add_test(NAME central_relative_pose_5pt SRCS central_relative_pose_5pt_test.cc
+  LINK_LIBS ncsfm_solvers ncsfm_pose ncsfm_testing)

@@ -12,4 +12,7 @@ ncsfm_add_library(NAME ncsfm_solvers
     essential_central_infinite_4pt.cc
     # Minimal non-linear solvers (RANSAC hypotheses).
     generalized_relative_pose_6pt.cc
-  PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry)
+    central_relative_pose_5pt.cc
+  PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry
+  # OpenGV's five-point solvers (central_relative_pose_5pt.cc); not in any public header.
+  PRIVATE_LINK_LIBS opengv)
