@@ -1,6 +1,7 @@
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 
 #include <cmath>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
@@ -92,13 +93,22 @@ INSTANTIATE_TEST_SUITE_P(AllClasses, RobustTest, ::testing::ValuesIn(kAllCameraC
                            return name;
                          });
 
-// 50% outliers are practical for the classes with small linear samples.
-TEST(Robust, FiftyPercentOutliersForSmallSampleClasses) {
-  for (CameraClass cls : {CameraClass::kCentralFinite, CameraClass::kCentralInfinite}) {
-    int successes = 0;
-    for (int t = 0; t < 10; ++t) successes += RunTrial(cls, 0.5, 100, 900 + t).success;
-    EXPECT_GE(successes, 10) << CameraClassName(cls);
+// 50% outliers on every class (issue 5: N = 100, 1 px): the five- and six-point hypotheses make it
+// practical everywhere. A handful of seeded trials (the 100-trial matrix is the benchmark's); measured
+// with these seeds: all 5 succeed on every class, at 1-45 ms CPU per problem (see relative_pose_estimator.h).
+TEST_P(RobustTest, FiftyPercentOutliers) {
+  constexpr int kTrials = 5;
+  int successes = 0;
+  double min_recall = 1.0;
+  for (int t = 0; t < kTrials; ++t) {
+    const Outcome o = RunTrial(GetParam(), 0.5, 100, 900 + t);
+    successes += o.success;
+    if (o.success) min_recall = std::min(min_recall, o.recall);
   }
+  std::cout << "[robust 50%] " << CameraClassName(GetParam()) << ": " << successes << "/" << kTrials
+            << " succeeded, min recall " << min_recall << "\n";
+  EXPECT_GE(successes, kTrials - 1) << CameraClassName(GetParam());
+  EXPECT_GE(min_recall, 0.90) << CameraClassName(GetParam());
 }
 
 TEST(Robust, AllOutliersFailWithAReason) {

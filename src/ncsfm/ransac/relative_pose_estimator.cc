@@ -5,14 +5,83 @@
 
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/pose/cheirality.h"
+#include "ncsfm/solvers/central_relative_pose_5pt.h"
+#include "ncsfm/solvers/generalized_relative_pose_6pt.h"
 
 namespace ncsfm {
+namespace {
+
+// Two rays closer than this (origin and unit direction) are the same ray; ray origins closer than this
+// (relative to the camera extent) are one origin.
+constexpr double kSameRayTol = 1e-12;
+
+MinimalSolver Supported(CameraClass camera_class, MinimalSolver solver) {
+  if (solver == MinimalSolver::kCentral5pt && camera_class != CameraClass::kCentralFinite) return MinimalSolver::kLinear;
+  if (solver == MinimalSolver::kGeneralized6pt &&
+      (camera_class == CameraClass::kCentralFinite || camera_class == CameraClass::kCentralInfinite)) {
+    return MinimalSolver::kLinear;
+  }
+  return solver;
+}
+
+bool SameRay(const Ray& a, const Ray& b) {
+  const double scale = 1.0 + a.origin.norm();
+  return (a.origin - b.origin).norm() <= kSameRayTol * scale &&
+         (a.direction.normalized() - b.direction.normalized()).norm() <= kSameRayTol;
+}
+
+// Six-point solver settings (measured, see the header): for minimal samples a few cheap starts, since
+// RANSAC makes up for a missed root with more samples; for non-minimal fits the full start set.
+GeneralizedRelativePose6ptOptions SixPointOptions(CameraClass camera_class, bool minimal) {
+  GeneralizedRelativePose6ptOptions six;
+  if (!minimal) {
+    six.num_start_sets = 1;
+    return six;
+  }
+  six.max_iterations = 15;
+  if (camera_class == CameraClass::kAxialInfinite || camera_class == CameraClass::kXSlitFiniteInfinite) {
+    // Their directions are confined to planes, so the direction-aligning rotation keeps those planes
+    // fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and never converges:
+    // screen the fixed set instead.
+    six.num_start_sets = 1;
+    six.max_descents = 2;
+  } else {
+    six.num_start_sets = 0;
+  }
+  return six;
+}
+
+}  // namespace
+
+MinimalSolver DefaultMinimalSolver(CameraClass camera_class) {
+  switch (camera_class) {
+    case CameraClass::kCentralFinite: return MinimalSolver::kCentral5pt;
+    case CameraClass::kCentralInfinite: return MinimalSolver::kLinear;
+    default: return MinimalSolver::kGeneralized6pt;
+  }
+}
+
+int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver) {
+  switch (Supported(camera_class, solver)) {
+    case MinimalSolver::kCentral5pt: return 5;
+    case MinimalSolver::kGeneralized6pt: return 6;
+    case MinimalSolver::kLinear: break;
+  }
+  return MinimalCorrespondences(camera_class);
+}
 
 RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const LinearRelativePoseOptions& options,
                                              const CanonicalFrame& frame1, const CanonicalFrame& frame2,
                                              std::vector<Ray> rays1, std::vector<Ray> rays2)
-    : kMinNumSamples(MinimalCorrespondences(camera_class)),
+    : RelativePoseEstimator(camera_class, options, frame1, frame2, std::move(rays1), std::move(rays2),
+                            DefaultMinimalSolver(camera_class)) {}
+
+RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const LinearRelativePoseOptions& options,
+                                             const CanonicalFrame& frame1, const CanonicalFrame& frame2,
+                                             std::vector<Ray> rays1, std::vector<Ray> rays2, MinimalSolver solver)
+    : kMinNumSamples(MinimalSampleSize(camera_class, solver)),
       camera_class_(camera_class),
+      solver_(Supported(camera_class, solver)),
       options_(options),
       frame1_(frame1),
       frame2_(frame2),
@@ -35,23 +104,55 @@ RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const Lin
   }
 }
 
-int RelativePoseEstimator::EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
-  return EstimateNonMinimal(sample, models);
+bool RelativePoseEstimator::IsSampleDegenerate(const std::vector<int>& sample) const {
+  for (size_t i = 0; i < sample.size(); ++i) {
+    for (size_t j = i + 1; j < sample.size(); ++j) {
+      if (SameRay(rays1_[sample[i]], rays1_[sample[j]]) && SameRay(rays2_[sample[i]], rays2_[sample[j]])) return true;
+    }
+  }
+  if (solver_ != MinimalSolver::kGeneralized6pt || sample.empty()) return false;
+  for (const std::vector<Ray>* rays : {&rays1_, &rays2_}) {
+    const Eigen::Vector3d& o = (*rays)[sample[0]].origin;
+    bool one_origin = true;
+    for (int i : sample) one_origin = one_origin && ((*rays)[i].origin - o).norm() <= kSameRayTol * (1.0 + o.norm());
+    if (one_origin) return true;
+  }
+  return false;
 }
 
-int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
-  models->clear();
-  std::vector<PluckerLine> l1, l2;
+int RelativePoseEstimator::SelectCandidates(const std::vector<int>& sample,
+                                            std::vector<RelativePoseCandidate>* candidates,
+                                            std::vector<Model>* models) const {
   std::vector<Ray> r1, r2;
-  l1.reserve(sample.size());
-  l2.reserve(sample.size());
   r1.reserve(sample.size());
   r2.reserve(sample.size());
   for (int i : sample) {
-    l1.push_back(lines1_[i]);
-    l2.push_back(lines2_[i]);
     r1.push_back(rays1_[i]);
     r2.push_back(rays2_[i]);
+  }
+  CheiralityOptions cheirality;
+  cheirality.max_tested = 0;
+  EvaluateCheirality(r1, r2, cheirality, candidates);
+  RankCandidates(CandidateRankingOptions(), candidates);
+  if (candidates->empty()) return 0;
+  // Keep every candidate as good as the best on cheirality (ties: e.g. the W = 0 pushbroom's twofold
+  // ambiguity on a sample where it cannot be resolved, or several six-point roots).
+  const RelativePoseCandidate& best = candidates->front();
+  for (const RelativePoseCandidate& c : *candidates) {
+    if (static_cast<long>(c.num_in_front) * best.num_tested < static_cast<long>(best.num_in_front) * c.num_tested) break;
+    if (max_baseline_ > 0.0 && !(c.cam2_from_cam1.translation.norm() <= max_baseline_)) continue;
+    models->push_back(c.cam2_from_cam1);
+  }
+  return static_cast<int>(models->size());
+}
+
+int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const {
+  std::vector<PluckerLine> l1, l2;
+  l1.reserve(sample.size());
+  l2.reserve(sample.size());
+  for (int i : sample) {
+    l1.push_back(lines1_[i]);
+    l2.push_back(lines2_[i]);
   }
   ReducedEssential essential;
   std::vector<RelativePoseCandidate> candidates;
@@ -60,20 +161,49 @@ int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, st
            .ok()) {
     return 0;
   }
-  CheiralityOptions cheirality;
-  cheirality.max_tested = 0;
-  EvaluateCheirality(r1, r2, cheirality, &candidates);
-  RankCandidates(CandidateRankingOptions(), &candidates);
-  if (candidates.empty()) return 0;
-  // Keep every candidate as good as the best on cheirality (ties: e.g. the W = 0 pushbroom's twofold
-  // ambiguity on a sample where it cannot be resolved).
-  const RelativePoseCandidate& best = candidates.front();
-  for (const RelativePoseCandidate& c : candidates) {
-    if (static_cast<long>(c.num_in_front) * best.num_tested < static_cast<long>(best.num_in_front) * c.num_tested) break;
-    if (max_baseline_ > 0.0 && !(c.cam2_from_cam1.translation.norm() <= max_baseline_)) continue;
-    models->push_back(c.cam2_from_cam1);
+  return SelectCandidates(sample, &candidates, models);
+}
+
+// The five- or six-point solver on the sample (minimal: the direction-aligning start alone for the six
+// points; non-minimal: the six-point least squares with the full fixed start set).
+int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, bool minimal,
+                                             std::vector<Model>* models) const {
+  std::vector<PluckerLine> l1, l2;
+  l1.reserve(sample.size());
+  l2.reserve(sample.size());
+  for (int i : sample) {
+    l1.push_back(lines1_[i]);
+    l2.push_back(lines2_[i]);
   }
-  return static_cast<int>(models->size());
+  std::vector<Rigid3d> poses;
+  unsigned unobservable = kObservableAll;
+  if (solver_ == MinimalSolver::kCentral5pt) {
+    if (!CentralRelativePose5pt(CentralRelativePose5ptOptions(), l1, l2, &poses).ok()) return 0;
+    unobservable = kTranslationScale;
+  } else {
+    GeneralizedRelativePose6ptOptions six = SixPointOptions(camera_class_, minimal);
+    if (!GeneralizedRelativePose6pt(six, l1, l2, &poses).ok()) return 0;
+  }
+  std::vector<RelativePoseCandidate> candidates(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    candidates[k].cam2_from_cam1 = poses[k];
+    candidates[k].unobservable = unobservable;
+  }
+  return SelectCandidates(sample, &candidates, models);
+}
+
+int RelativePoseEstimator::EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
+  models->clear();
+  if (solver_ == MinimalSolver::kLinear) return EstimateLinear(sample, models);
+  return EstimateWithPoses(sample, /*minimal=*/true, models);
+}
+
+int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
+  models->clear();
+  if (solver_ == MinimalSolver::kLinear || static_cast<int>(sample.size()) >= MinimalCorrespondences(camera_class_)) {
+    return EstimateLinear(sample, models);
+  }
+  return EstimateWithPoses(sample, /*minimal=*/false, models);
 }
 
 double RelativePoseEstimator::Residual(const Model& model, int i) const {

@@ -10,15 +10,35 @@
 
 namespace ncsfm {
 
+// How RelativePoseEstimator draws hypotheses from a minimal sample.
+enum class MinimalSolver {
+  kLinear,          // the class's linear solver on samples of its linear minimal size (17 ... 4)
+  kCentral5pt,      // central-finite only: solvers/central_relative_pose_5pt.h, samples of 5
+  kGeneralized6pt,  // non-central classes: solvers/generalized_relative_pose_6pt.h, samples of 6
+};
+
+// The default per class (measured; see RelativePoseEstimator).
+MinimalSolver DefaultMinimalSolver(CameraClass camera_class);
+// Sample size of a solver for a class: 5, 6, or MinimalCorrespondences(camera_class) for kLinear.
+int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
+
 // A LoMsac estimator (ransac/ransac.h) for two-view generalised relative pose of one camera class.
-// Hypotheses come from the class's linear solver on samples of its minimal size (MATH.md §3: 17, 16,
-// 11, 13, 10, 8, 4), which keeps every class on the most specific, best-conditioned model; local
-// optimisation re-solves by least squares on the inliers. Residuals are angular errors (radians) from
-// each ray's origin (pose/angular_error.h).
+// Residuals are angular errors (radians) from each ray's origin (pose/angular_error.h).
 //
-// Sample size decides the outlier ratios this can handle: a 17-ray sample is outlier-free with
-// probability 0.7^17 = 2.3e-3 at 30% outliers (about 2,000 draws for 99% confidence) but 7.6e-6 at 50%
-// (600,000 draws); the central and orthographic samples (8, 4) cope with 50% easily.
+// Hypotheses (EstimateMinimal) come from small samples, so that 50% outliers are practical on every
+// class: a sample of s rays is outlier-free with probability 0.5^s at 50% outliers, i.e. 1/32 for 5,
+// 1/64 for 6, 1/16 for 4, but 1/131,000 for 17. By default:
+//   central-finite    -> the five-point solver (5 rays);
+//   central-infinite  -> its linear 4-point solver (already small);
+//   every non-central class (axial, x-slit, non-central) -> the numerical six-point solver on the
+//                        canonical rays, started from the direction-aligning rotation only, which
+//                        reaches the true root in a fraction of the clean samples (it does not find
+//                        every root: RANSAC makes up for it by drawing more samples).
+// Local optimisation (EstimateNonMinimal) solves by the class's LINEAR least squares on the inliers,
+// which keeps every class on its most specific, best-conditioned model; below the linear minimal count
+// it falls back to the six-point least squares (non-central classes) or the five-point solver
+// (central-finite). Measured at 50% outliers, N = 100, 1 px: see tests/twoview/
+// estimate_relative_pose_robust_test.cc.
 //
 // All data in the CANONICAL frames of the class (frame1 / frame2); models are canonical
 // cam2_from_cam1 poses (X2 = R X1 + t).
@@ -32,18 +52,29 @@ class RelativePoseEstimator {
  public:
   using Model = Rigid3d;
 
+  // With DefaultMinimalSolver(camera_class).
   RelativePoseEstimator(CameraClass camera_class, const LinearRelativePoseOptions& options,
                         const CanonicalFrame& frame1, const CanonicalFrame& frame2, std::vector<Ray> rays1,
                         std::vector<Ray> rays2);
+  // With a given hypothesis solver (kCentral5pt only for central-finite, kGeneralized6pt not for central
+  // classes; anything else falls back to kLinear).
+  RelativePoseEstimator(CameraClass camera_class, const LinearRelativePoseOptions& options,
+                        const CanonicalFrame& frame1, const CanonicalFrame& frame2, std::vector<Ray> rays1,
+                        std::vector<Ray> rays2, MinimalSolver solver);
 
   const int kMinNumSamples;
   static constexpr double kMaxBaselineToCameraExtent = 1e4;
 
   size_t NumData() const { return rays1_.size(); }
-  // The linear solvers detect degenerate samples themselves (nullity > 1).
-  bool IsSampleDegenerate(const std::vector<int>& /*sample*/) const { return false; }
+  MinimalSolver minimal_solver() const { return solver_; }
+  // Cheap pre-checks: a repeated ray pair (same lines in both views) and, for the six-point solver, a
+  // sample whose rays all start at one origin in a view (a central sub-sample: no metric scale). The
+  // linear solvers detect the remaining degeneracies themselves (nullity > 1).
+  bool IsSampleDegenerate(const std::vector<int>& sample) const;
+  // Hypotheses from a minimal sample (see the class comment); returns the candidates that put the most
+  // sample points in front.
   int EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
-  // Least squares on the sample; returns the candidates that put the most sample points in front.
+  // Least squares on the sample (linear, or the fallbacks above); the same candidate selection.
   int EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
   // Angular error (radians) of correspondence i. Orthographic cameras (central-infinite) observe no
   // depth (beta, t3 and t_parallel are free, MATH.md §5), so there the residual is the distance between
@@ -51,7 +82,14 @@ class RelativePoseEstimator {
   double Residual(const Model& model, int i) const;
 
  private:
+  // Keeps the candidates as good as the best on cheirality over the sample, within the baseline bound.
+  int SelectCandidates(const std::vector<int>& sample, std::vector<RelativePoseCandidate>* candidates,
+                       std::vector<Model>* models) const;
+  int EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const;
+  int EstimateWithPoses(const std::vector<int>& sample, bool minimal, std::vector<Model>* models) const;
+
   CameraClass camera_class_;
+  MinimalSolver solver_;
   LinearRelativePoseOptions options_;
   CanonicalFrame frame1_, frame2_;
   std::vector<Ray> rays1_, rays2_;

@@ -74,53 +74,86 @@ void RotationJacobian(const Correspondences& d, const std::vector<Eigen::Vector3
   }
 }
 
+// The correspondences as 3 x N column blocks (N fixed at compile time for the minimal case: no heap
+// allocation in the descent loop).
+template <int Rows>
+struct Columns {
+  Eigen::Matrix<double, 3, Rows> a1, b1, a2, b2;
+  explicit Columns(const Correspondences& d) : a1(3, d.size()), b1(3, d.size()), a2(3, d.size()), b2(3, d.size()) {
+    for (int i = 0; i < d.size(); ++i) {
+      a1.col(i) = d.a1[i];
+      b1.col(i) = d.b1[i];
+      a2.col(i) = d.a2[i];
+      b2.col(i) = d.b2[i];
+    }
+  }
+  int size() const { return static_cast<int>(a1.cols()); }
+};
+
 // The variable-projection state at one rotation: t(R) is the least-squares solution of A t + c = 0.
+template <int Rows>
 struct Projected {
   Eigen::Vector3d t;
-  Eigen::VectorXd rho;     // A t + c
-  Eigen::MatrixX3d J;      // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
+  Eigen::Matrix<double, Rows, 1> rho;  // A t + c
+  Eigen::Matrix<double, Rows, 3> J;    // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
   double cost = std::numeric_limits<double>::infinity();
   bool ok = false;
 };
 
-Projected Project(const Correspondences& d, const Eigen::Matrix3d& R) {
-  Projected p;
-  Eigen::MatrixX3d A, G;
-  Eigen::VectorXd c;
-  std::vector<Eigen::Vector3d> u, v;
-  BuildLinearSystem(d, R, &A, &c, &u, &v);
+template <int Rows>
+void Project(const Columns<Rows>& d, const Eigen::Matrix3d& R, Projected<Rows>* p) {
+  const int n = d.size();
+  p->ok = false;
+  const Eigen::Matrix<double, 3, Rows> U = R * d.a1, V = R * d.b1;
+  Eigen::Matrix<double, Rows, 3> A(n, 3), G(n, 3);
+  Eigen::Matrix<double, Rows, 1> c(n);
+  for (int i = 0; i < n; ++i) {
+    A.row(i) = d.a2.col(i).cross(U.col(i)).transpose();  // -(R a1 x a2)
+    c(i) = d.a2.col(i).dot(V.col(i)) + d.b2.col(i).dot(U.col(i));
+  }
   const Eigen::Matrix3d AtA = A.transpose() * A;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(AtA);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) return p;
-  p.t = ldlt.solve(-(A.transpose() * c));
-  p.rho = A * p.t + c;
-  RotationJacobian(d, u, v, p.t, &G);
-  p.J = G - A * ldlt.solve(A.transpose() * G);
-  p.cost = p.rho.squaredNorm();
-  p.ok = std::isfinite(p.cost) && p.t.allFinite();
-  return p;
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) return;
+  p->t = ldlt.solve(-(A.transpose() * c));
+  p->rho = A * p->t + c;
+  const Eigen::Vector3d& t = p->t;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d u = U.col(i), a2 = d.a2.col(i);
+    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + V.col(i).cross(a2) + u.cross(d.b2.col(i));
+    G.row(i) = g.transpose();
+  }
+  p->J = G - A * ldlt.solve(A.transpose() * G);
+  p->cost = p->rho.squaredNorm();
+  p->ok = std::isfinite(p->cost) && t.allFinite();
 }
 
 struct Descent {
   Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  bool ok = false;         // t(R) exists at the end point
   bool converged = false;  // step or gradient vanished (not: ran out of iterations / damping)
   bool stopped_at_known_root = false;
 };
 
-Descent LevenbergMarquardt(const Correspondences& d, const Eigen::Matrix3d& start, int max_iterations,
+template <int Rows>
+Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start, int max_iterations,
                            const std::vector<Rigid3d>& known) {
   Descent out;
   out.R = start;
-  Projected p = Project(d, out.R);
+  Projected<Rows> p, q;
+  Project(d, out.R, &p);
   if (!p.ok) return out;
+  auto finish = [&](bool converged) {
+    out.t = p.t;
+    out.ok = true;
+    out.converged = converged;
+    return out;
+  };
   double mu = kInitialDamping;
   for (int it = 0; it < max_iterations; ++it) {
     const Eigen::Matrix3d H = p.J.transpose() * p.J;
     const Eigen::Vector3d g = p.J.transpose() * p.rho;
-    if (p.cost == 0.0 || g.norm() <= 1e-15 * std::sqrt(H.trace() * p.cost)) {
-      out.converged = true;
-      return out;
-    }
+    if (p.cost == 0.0 || g.norm() <= 1e-15 * std::sqrt(H.trace() * p.cost)) return finish(true);
     bool accepted = false;
     Eigen::Vector3d step;
     while (mu <= kMaxDamping) {
@@ -128,33 +161,27 @@ Descent LevenbergMarquardt(const Correspondences& d, const Eigen::Matrix3d& star
       damped.diagonal() += mu * (H.diagonal().array() + 1e-12 * H.trace()).matrix();
       step = damped.ldlt().solve(-g);
       const Eigen::Matrix3d R_new = ExpSO3(step) * out.R;
-      Projected q = Project(d, R_new);
+      Project(d, R_new, &q);
       if (q.ok && q.cost < p.cost) {
         out.R = R_new;
-        p = std::move(q);
+        std::swap(p, q);
         mu = std::max(mu * 0.1, 1e-12);
         accepted = true;
         break;
       }
       mu *= 10.0;
     }
-    if (!accepted) {
-      // No descent direction left: a (local) minimum to machine precision.
-      out.converged = true;
-      return out;
-    }
-    if (step.norm() < kConvergedStep) {
-      out.converged = true;
-      return out;
-    }
+    // No descent direction left: a (local) minimum to machine precision.
+    if (!accepted || step.norm() < kConvergedStep) return finish(true);
     for (const Rigid3d& root : known) {
-      if (RotationAngleBetween(root.rotation, out.R) < kSameBasinTol) {
+      // |R_a - R_b|_F^2 = 4 (1 - cos angle) ~ 2 angle^2: cheaper than the angle itself.
+      if (6.0 - 2.0 * (root.rotation.transpose() * out.R).trace() < 2.0 * kSameBasinTol * kSameBasinTol) {
         out.stopped_at_known_root = true;
         return out;
       }
     }
   }
-  return out;
+  return finish(false);
 }
 
 // Full residual and Jacobian in (w, t).
@@ -236,6 +263,64 @@ bool HasDuplicate(const Correspondences& d) {
   return false;
 }
 
+struct Found {
+  Rigid3d pose;
+  double cost;
+};
+
+// Descends from every start, polishes, checks, deduplicates; appends to *found.
+template <int Rows>
+void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
+                     const GeneralizedRelativePose6ptOptions& options, const std::vector<Eigen::Matrix3d>& starts,
+                     std::vector<Found>* found, int* non_isolated) {
+  const int n = d.size();
+  std::vector<Eigen::Matrix3d> chosen = starts;
+  if (options.max_descents > 0 && options.max_descents < static_cast<int>(starts.size())) {
+    // Descend only from the starts with the lowest projected cost.
+    // The first start (the direction-aligning rotation) is always kept.
+    std::vector<std::pair<double, int>> order;
+    Projected<Rows> p;
+    for (size_t k = 1; k < starts.size(); ++k) {
+      Project(columns, starts[k], &p);
+      order.emplace_back(p.ok ? p.cost : std::numeric_limits<double>::infinity(), static_cast<int>(k));
+    }
+    std::stable_sort(order.begin(), order.end());
+    chosen.assign(1, starts[0]);
+    for (int k = 0; k < options.max_descents && k < static_cast<int>(order.size()); ++k) {
+      chosen.push_back(starts[order[k].second]);
+    }
+  }
+  std::vector<Rigid3d> known;
+  for (const Eigen::Matrix3d& start : chosen) {
+    const Descent descent = LevenbergMarquardt(columns, start, options.max_iterations, known);
+    if (descent.stopped_at_known_root || !descent.ok) continue;
+    if (n > kMinimal && !descent.converged) continue;
+    Rigid3d pose(descent.R, descent.t);
+    if (!Polish(d, &pose)) continue;
+    Eigen::VectorXd r;
+    Eigen::Matrix<double, -1, 6> J;
+    FullSystem(d, pose, &r, &J);
+    if (n == kMinimal && !(r.lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
+      continue;
+    }
+    bool duplicate = false;
+    for (const Rigid3d& k : known) {
+      if (RotationAngleBetween(k.rotation, pose.rotation) < kDedupeTol &&
+          (k.translation - pose.translation).norm() < kDedupeTol * (1.0 + pose.translation.norm())) {
+        duplicate = true;
+        break;
+      }
+    }
+    if (duplicate) continue;
+    known.push_back(pose);
+    if (!IsIsolated(d, pose)) {
+      ++*non_isolated;
+      continue;
+    }
+    found->push_back({pose, r.squaredNorm()});
+  }
+}
+
 }  // namespace
 
 bool GeneralizedRelativePose6ptOptions::IsValid(std::string* error) const {
@@ -245,6 +330,7 @@ bool GeneralizedRelativePose6ptOptions::IsValid(std::string* error) const {
   };
   if (num_start_sets < 0) return fail("num_start_sets must be >= 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (max_descents < 0) return fail("max_descents must be >= 0");
   if (!(root_tolerance > 0.0) || !std::isfinite(root_tolerance)) return fail("root_tolerance must be > 0 and finite");
   return true;
 }
@@ -344,42 +430,12 @@ Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOpti
                   "all rays of a view pass through one point (central data): the scale of t is not observable");
   }
 
-  struct Found {
-    Rigid3d pose;
-    double cost;
-  };
   std::vector<Found> found;
-  std::vector<Rigid3d> known;
   int non_isolated = 0;
-  for (const Eigen::Matrix3d& start : starts) {
-    const Descent descent = LevenbergMarquardt(d, start, options.max_iterations, known);
-    if (descent.stopped_at_known_root) continue;
-    if (n > kMinimal && !descent.converged) continue;
-    const Projected p = Project(d, descent.R);
-    if (!p.ok || !p.t.allFinite()) continue;
-    Rigid3d pose(descent.R, p.t);
-    if (!Polish(d, &pose)) continue;
-    Eigen::VectorXd r;
-    Eigen::Matrix<double, -1, 6> J;
-    FullSystem(d, pose, &r, &J);
-    if (n == kMinimal && !(r.lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
-      continue;
-    }
-    bool duplicate = false;
-    for (const Found& f : found) {
-      if (RotationAngleBetween(f.pose.rotation, pose.rotation) < kDedupeTol &&
-          (f.pose.translation - pose.translation).norm() < kDedupeTol * (1.0 + pose.translation.norm())) {
-        duplicate = true;
-        break;
-      }
-    }
-    if (duplicate) continue;
-    known.push_back(pose);
-    if (!IsIsolated(d, pose)) {
-      ++non_isolated;
-      continue;
-    }
-    found.push_back({pose, r.squaredNorm()});
+  if (n == kMinimal) {
+    SolveFromStarts(Columns<kMinimal>(d), d, options, starts, &found, &non_isolated);
+  } else {
+    SolveFromStarts(Columns<Eigen::Dynamic>(d), d, options, starts, &found, &non_isolated);
   }
   std::stable_sort(found.begin(), found.end(), [](const Found& x, const Found& y) { return x.cost < y.cost; });
   for (const Found& f : found) solutions->push_back(f.pose);

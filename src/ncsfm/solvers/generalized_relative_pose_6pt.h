@@ -52,6 +52,10 @@ struct GeneralizedRelativePose6ptOptions {
   // num_start_sets x 24 fixed rotations (0: the direction-aligning start alone, for RANSAC).
   int num_start_sets = 4;
   int max_iterations = 40;        // Levenberg-Marquardt iterations per start
+  // If > 0: descend from the first start (the direction-aligning rotation) and from this many of the
+  // others, those with the lowest initial projected cost |rho(R)|^2 (one evaluation per start).
+  // 0: from every start.
+  int max_descents = 0;
   double root_tolerance = 1e-8;   // max |row residual| / (1 + |t|) of an accepted minimal-case root
 
   bool IsValid(std::string* error) const;

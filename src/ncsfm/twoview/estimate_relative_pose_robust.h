@@ -10,17 +10,18 @@
 namespace ncsfm {
 
 // Robust two-view generalised relative pose: EstimateRelativePose's class detection and canonical
-// frames, then LO-MSAC over the class's linear solver (ransac/relative_pose_estimator.h) with angular
-// residuals measured from each ray's origin, then a least-squares linear estimate on the inliers.
-// Classification runs on each view's rays alone, so mismatched correspondences do not affect it
-// (every ray of a view is a true ray of that camera).
+// frames, then LO-MSAC (ransac/relative_pose_estimator.h) with angular residuals measured from each
+// ray's origin, then a least-squares linear estimate on the inliers. Classification runs on each view's
+// rays alone, so mismatched correspondences do not affect it (every ray of a view is a true ray of that
+// camera).
 //
 // Pose convention: cam2_from_cam1, X2 = R X1 + t, in the caller's local frames.
 //
-// Limits (measured in tests/twoview): samples have the class's minimal LINEAR size (17 for
-// non-central ... 4 for orthographic), so high outlier ratios are only practical for the small
-// classes: at 50% outliers a 17-ray sample is clean once in 130,000 draws. max_iterations bounds the
-// time; the report says how many samples were drawn.
+// Hypotheses come from small samples: the five-point solver (central-finite), the linear 4-point
+// solver (central-infinite) and the numerical six-point solver (every non-central class), so 50%
+// outliers are practical on every class (measured in tests/twoview and ransac/relative_pose_estimator.h);
+// local optimisation and the final fit use the class's linear least squares. max_iterations bounds
+// the time; the report says how many samples were drawn.
 struct RobustRelativePoseOptions {
   RelativePoseOptions two_view;
   RansacOptions ransac;
