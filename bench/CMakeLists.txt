@@ -4,5 +4,11 @@ target_compile_options(ncsfm_bench_linear_solvers PRIVATE -Wall -Wextra)
 target_link_libraries(ncsfm_bench_linear_solvers PRIVATE ncsfm_pose ncsfm_solvers ncsfm_testing opengv
                       benchmark::benchmark)
 
+# Small-sample hypothesis solvers (5-point, 6-point) vs OpenGV, and RANSAC at 50% outliers per class.
+add_executable(ncsfm_bench_minimal_solvers minimal_solvers_benchmark.cc)
+target_compile_options(ncsfm_bench_minimal_solvers PRIVATE -Wall -Wextra)
+target_link_libraries(ncsfm_bench_minimal_solvers PRIVATE ncsfm_ransac ncsfm_solvers ncsfm_testing opengv
+                      benchmark::benchmark)
+
 # The synthetic benchmark runner ncsfm_bench (ncsfm and OpenGV side by side).
 add_subdirectory(runner)

@@ -44,7 +44,7 @@ GeneralizedRelativePose6ptOptions SixPointOptions(CameraClass camera_class, bool
     // fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and never converges:
     // screen the fixed set instead.
     six.num_start_sets = 1;
-    six.max_descents = 2;
+    six.max_descents = camera_class == CameraClass::kAxialInfinite ? 2 : 4;
   } else {
     six.num_start_sets = 0;
   }

@@ -34,11 +34,25 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 //                        canonical rays, started from the direction-aligning rotation only, which
 //                        reaches the true root in a fraction of the clean samples (it does not find
 //                        every root: RANSAC makes up for it by drawing more samples).
+//   The six-point solver starts from the direction-aligning rotation alone (axial-finite, x-slit with two
+//   finite slits, non-central) or, for axial-infinite and x-slit-finite-infinite, whose directions lie in
+//   planes so that this rotation is degenerate, from the 2 (axial-infinite) or 4 (x-slit) of 24 fixed
+//   rotations with the lowest initial cost.
 // Local optimisation (EstimateNonMinimal) solves by the class's LINEAR least squares on the inliers,
 // which keeps every class on its most specific, best-conditioned model; below the linear minimal count
 // it falls back to the six-point least squares (non-central classes) or the five-point solver
-// (central-finite). Measured at 50% outliers, N = 100, 1 px: see tests/twoview/
-// estimate_relative_pose_robust_test.cc.
+// (central-finite).
+//
+// Measured (bench/minimal_solvers_benchmark.cc, BM_Ransac50: N = 100, 50% outliers, 1 px, R up to
+// 120 deg, 9-46 seeded problems per class; CPU time per problem, success = rotation < 1 deg and |dt| <
+// 10% |t| where observable): all problems succeeded on every class;
+//   central-finite 9 ms (218 samples; the linear 8-point: 46 ms, 1,750 samples), central-infinite 1.2 ms,
+//   axial-finite 11 ms, axial-infinite 23 ms, x-slit 16 ms, x-slit-finite-infinite 42 ms,
+//   non-central 10 ms. With the linear 11- and 10-point samples axial-infinite took 8.6 s and
+//   x-slit-finite-infinite 54 s (2 of 5 succeeded) on similar problems.
+// Known weakness: at the degenerate axial-infinite pose (R e1 = ±e1, MATH.md §5) the six-point
+// least squares for t is singular at the truth, and its hypotheses explain fewer of the inliers than
+// the linear 11-point ones (53-60 against 64-66 of ~70); the observable t1 is recovered by both.
 //
 // All data in the CANONICAL frames of the class (frame1 / frame2); models are canonical
 // cam2_from_cam1 poses (X2 = R X1 + t).
