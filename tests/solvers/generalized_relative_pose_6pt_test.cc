@@ -1,7 +1,7 @@
 #include "ncsfm/solvers/generalized_relative_pose_6pt.h"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -95,6 +95,9 @@ PoseError ClosestError(const std::vector<Rigid3d>& solutions, const Rigid3d& tru
   return best;
 }
 
+// CPU time since `start` (the machine may be shared: wall time would overstate it).
+double CpuMicroseconds(std::clock_t start) { return 1e6 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -132,7 +135,7 @@ TEST(GeneralizedRelativePose6pt, FractionOfProblemsWhereTheTruePoseIsFound) {
   for (Family family : kFamilies) {
     int found = 0;
     double num_solutions = 0.0;
-    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t start = std::clock();
     for (int trial = 0; trial < kTrials; ++trial) {
       const SyntheticScene scene = MakeProblem(family, 6, 0.0, 1000 + trial);
       std::vector<Rigid3d> solutions;
@@ -141,9 +144,9 @@ TEST(GeneralizedRelativePose6pt, FractionOfProblemsWhereTheTruePoseIsFound) {
       found += err.rotation < kFoundRotationTol && err.translation < kFoundTranslationTol;
       num_solutions += static_cast<double>(solutions.size());
     }
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    const double us = CpuMicroseconds(start);
     std::cout << "[6pt] " << FamilyName(family) << ": true pose found in " << found << "/" << kTrials
-              << ", mean real solutions " << num_solutions / kTrials << ", mean time " << us / kTrials << " us\n";
+              << ", mean real solutions " << num_solutions / kTrials << ", mean CPU time (with scene generation) " << us / kTrials << " us\n";
     total += kTrials;
     total_found += found;
   }
@@ -223,9 +226,9 @@ TEST(GeneralizedRelativePose6pt, CentralDataIsDegenerate) {
   EXPECT_TRUE(solutions.empty());
 }
 
-TEST(GeneralizedRelativePose6pt, NearlyCentralDataGivesNoGarbageScale) {
-  // A rig whose cameras are 1e-9 apart is not flagged central, but the scale is then (numerically)
-  // unobservable: whatever is returned must come with a non-isolated-root diagnosis or a finite pose.
+TEST(GeneralizedRelativePose6pt, CentralToRoundOffIsReported) {
+  // A rig whose two cameras are 1e-13 apart is central to round-off: the scale is not observable, and
+  // the solver must say so rather than return a pose with an arbitrary |t|.
   SyntheticSceneOptions o;
   o.camera_class = CameraClass::kNonCentral;
   o.num_correspondences = 6;
@@ -237,7 +240,8 @@ TEST(GeneralizedRelativePose6pt, NearlyCentralDataGivesNoGarbageScale) {
   std::vector<Rigid3d> solutions;
   const Status s = GeneralizedRelativePose6pt(GeneralizedRelativePose6ptOptions(), scene.Lines1(), scene.Lines2(),
                                               &solutions);
-  EXPECT_FALSE(s.ok()) << s.ToString() << " with " << solutions.size() << " solutions";
+  EXPECT_EQ(s.code(), StatusCode::kDegenerate) << s.ToString() << " with " << solutions.size() << " solutions";
+  EXPECT_TRUE(solutions.empty());
 }
 
 TEST(GeneralizedRelativePose6pt, DuplicatedRayPairIsDegenerate) {
@@ -306,10 +310,9 @@ TEST(GeneralizedRelativePose6pt, ComparedWithOpenGV) {
       const SyntheticScene scene = MakeProblem(Family::kRig, 6, noise, 800 + trial);
       const Rigid3d& truth = scene.cam2_from_cam1;
       std::vector<Rigid3d> solutions;
-      auto t0 = std::chrono::steady_clock::now();
+      std::clock_t t0 = std::clock();
       GeneralizedRelativePose6pt(options, scene.Lines1(), scene.Lines2(), &solutions);
-      auto t1 = std::chrono::steady_clock::now();
-      ours_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+      ours_us += CpuMicroseconds(t0);
       const double ours = ClosestError(solutions, truth).rotation * kRadToDeg;
       ours_err.push_back(ours);
       ours_found += ours < 1.0;
@@ -317,10 +320,9 @@ TEST(GeneralizedRelativePose6pt, ComparedWithOpenGV) {
       const OpenGVData d = ToOpenGV(scene);
       opengv::relative_pose::NoncentralRelativeAdapter adapter(d.bearings1, d.bearings2, d.cams1, d.cams2, d.offsets,
                                                                d.rotations);
-      t0 = std::chrono::steady_clock::now();
+      t0 = std::clock();
       const opengv::rotations_t rotations = opengv::relative_pose::sixpt(adapter);
-      t1 = std::chrono::steady_clock::now();
-      sixpt_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+      sixpt_us += CpuMicroseconds(t0);
       double best = std::numeric_limits<double>::infinity();
       for (const Eigen::Matrix3d& r12 : rotations) {
         // OpenGV's R12 maps view 2 into view 1: our rotation is its transpose.
