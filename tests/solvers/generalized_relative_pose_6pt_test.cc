@@ -298,7 +298,7 @@ OpenGVData ToOpenGV(const SyntheticScene& scene) {
 }
 
 // Side by side with opengv::relative_pose::sixpt (Stewénius, rotations only) and ge (Kneip-Li, local,
-// started 10 deg from the truth) on noiseless and 1e-3 rad data, rigs, N = 6 (ge: N = 8, it needs > 6).
+// started 10 deg from the truth) on the same noiseless and 1e-3 rad data, rigs, N = 6.
 TEST(GeneralizedRelativePose6pt, ComparedWithOpenGV) {
   const GeneralizedRelativePose6ptOptions options;
   constexpr int kTrials = 40;
@@ -331,20 +331,17 @@ TEST(GeneralizedRelativePose6pt, ComparedWithOpenGV) {
       sixpt_err.push_back(best);
       sixpt_found += best < 1.0;
 
-      const SyntheticScene scene8 = MakeProblem(Family::kRig, 8, noise, 800 + trial);
-      const OpenGVData d8 = ToOpenGV(scene8);
       Random rng(trial);
-      const Eigen::Matrix3d r12_init =
-          scene8.cam2_from_cam1.ToOpenGV().rotation * rng.RotationWithAngle(10.0 / kRadToDeg);
-      opengv::relative_pose::NoncentralRelativeAdapter adapter8(d8.bearings1, d8.bearings2, d8.cams1, d8.cams2,
-                                                                d8.offsets, d8.rotations, r12_init);
-      const Eigen::Matrix3d r12 = opengv::relative_pose::ge(adapter8);
-      ge_err.push_back(RotationAngleBetween(r12.transpose(), scene8.cam2_from_cam1.rotation) * kRadToDeg);
+      const Eigen::Matrix3d r12_init = truth.ToOpenGV().rotation * rng.RotationWithAngle(10.0 / kRadToDeg);
+      opengv::relative_pose::NoncentralRelativeAdapter adapter_ge(d.bearings1, d.bearings2, d.cams1, d.cams2,
+                                                                  d.offsets, d.rotations, r12_init);
+      const Eigen::Matrix3d r12 = opengv::relative_pose::ge(adapter_ge);
+      ge_err.push_back(RotationAngleBetween(r12.transpose(), truth.rotation) * kRadToDeg);
     }
     std::cout << "[6pt vs OpenGV] noise " << noise << ": ours found " << ours_found << "/" << kTrials
               << " (median closest rotation error " << Median(ours_err) << " deg, " << ours_us / kTrials
               << " us); sixpt found " << sixpt_found << "/" << kTrials << " (median " << Median(sixpt_err)
-              << " deg, " << sixpt_us / kTrials << " us); ge N=8 from 10 deg: median " << Median(ge_err)
+              << " deg, " << sixpt_us / kTrials << " us); ge from 10 deg: median " << Median(ge_err)
               << " deg\n";
     // Measured: ours 32 / 40 noiseless and 30 / 40 at 1e-3 rad, OpenGV's sixpt 38 / 40 and 33 / 40.
     EXPECT_GE(ours_found, 3 * kTrials / 4);
