@@ -32,7 +32,9 @@ namespace ncsfm {
 // 180 deg, random rigs, x-slits, pushbrooms, axial cameras, random rays; ~10-17 real roots each) the true
 // pose was among the returned solutions in 87% of the problems with the default options (74% axial to
 // 100% axial-infinite): the misses are roots within ~1 deg of another real root. OpenGV's algebraic
-// sixpt found 95% of the same rigs. Cost (CPU, bench/minimal_solvers_benchmark.cc, rigs): about 12 us
+// sixpt found 95% of the same rigs. More starts trade time for coverage (noiseless, five families,
+// 300 problems, CPU): num_start_sets 1 / 4 / 8 / 16 / 24 / 32 -> 72 / 87 / 93 / 97 / 98 / 98.7% at
+// 0.25 / 1.2 / 2.2 / 4.1 / 6.1 / 8.0 ms. Cost (CPU, bench/minimal_solvers_benchmark.cc, rigs): about 12 us
 // per start, 1.1-1.3 ms with the defaults (OpenGV's sixpt: 1.6 ms); 16 us from the direction-aligning
 // start alone (num_start_sets = 0, max_iterations = 15), which reaches the true root in ~38% of rigs.
 //
