@@ -27,8 +27,8 @@ constexpr double kFoundRotationTol = 1e-6;
 constexpr double kFoundTranslationTol = 1e-6;
 // Required fraction of noiseless random problems whose true pose is among the solutions. The issue aims
 // at 0.99; measured with the default options (4 x 24 + 1 starts): 0.873 over the six families (rigs 0.84,
-// random rays 0.77, x-slit 0.90, pushbroom 0.99, axial 0.74, axial-infinite 1.00). The misses are roots
-// lying within ~1 deg of another real root, whose basins the fixed starts do not reach.
+// random rays 0.77, x-slit 0.90, pushbroom 0.99, axial 0.74, axial-infinite 1.00). Started at the truth
+// the solver always returns it: the misses are basins that none of the fixed starts reach.
 constexpr double kMinFoundFraction = 0.85;
 
 // The problem families of the issue: random rigs, x-slits, pushbrooms, axial cameras (finite and

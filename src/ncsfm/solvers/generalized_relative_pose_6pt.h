@@ -31,7 +31,8 @@ namespace ncsfm {
 // On noiseless random problems (tests/solvers/generalized_relative_pose_6pt_test.cc: rotations up to
 // 180 deg, random rigs, x-slits, pushbrooms, axial cameras, random rays; ~10-17 real roots each) the true
 // pose was among the returned solutions in 87% of the problems with the default options (74% axial to
-// 100% axial-infinite): the misses are roots within ~1 deg of another real root. OpenGV's algebraic
+// 100% axial-infinite). Real roots cluster: of descents started 1 deg from the true rotation of rigs,
+// 8% ended on another root about 1 deg away; such basins are small and easy to miss. OpenGV's algebraic
 // sixpt found 95% of the same rigs. More starts trade time for coverage (noiseless, five families,
 // 300 problems, CPU): num_start_sets 1 / 4 / 8 / 16 / 24 / 32 -> 72 / 87 / 93 / 97 / 98 / 98.7% at
 // 0.25 / 1.2 / 2.2 / 4.1 / 6.1 / 8.0 ms. Cost (CPU, bench/minimal_solvers_benchmark.cc, rigs): about 12 us
