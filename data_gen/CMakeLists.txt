@@ -1,14 +1,14 @@
 # ncsfm_datagen: reproducible synthetic two-view worlds (issue 7). Neither the library nor the tool
 # is installed; the tool needs gflags (found when apps or tests are built).
 add_library(ncsfm_datagen_lib
-  number_text.cc world_options.cc world_camera.cc spherical_mirror.cc families.cc synthetic_world.cc
-  world_truth.cc)
+  number_text.cc world_options.cc world_camera.cc spherical_mirror.cc model_camera.cc model_families.cc families.cc
+  synthetic_world.cc world_truth.cc)
 target_include_directories(ncsfm_datagen_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(ncsfm_datagen_lib PUBLIC cxx_std_17)
 target_compile_options(ncsfm_datagen_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(ncsfm_datagen_lib PRIVATE NCSFM_DATAGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ncsfm_datagen_lib
-  PUBLIC ncsfm_testing ncsfm_io ncsfm_classify ncsfm_geometry ncsfm_util
+  PUBLIC ncsfm_testing ncsfm_io ncsfm_camera ncsfm_classify ncsfm_geometry ncsfm_util
   PRIVATE nlohmann_json::nlohmann_json)
 
 if(TARGET gflags)

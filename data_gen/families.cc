@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "data_gen/model_families.h"
 #include "data_gen/number_text.h"
 #include "data_gen/spherical_mirror.h"
 #include "ncsfm/testing/synthetic_scene.h"
@@ -206,6 +207,16 @@ std::unique_ptr<WorldCamera> MakeRandomRays(const WorldOptions& o, Random* /*rng
   return std::make_unique<SyntheticCameraAdapter>(camera, 0.0, SceneRadius(o));
 }
 
+// ---- GLCs and generic grids (data_gen/model_families.h).
+template <GlcType kType>
+std::unique_ptr<WorldCamera> MakeGlc(const WorldOptions& /*o*/, Random* rng) {
+  return MakeGlcCamera(kType, rng);
+}
+template <GridCameraKind kKind>
+std::unique_ptr<WorldCamera> MakeGrid(const WorldOptions& /*o*/, Random* rng) {
+  return MakeGridCamera(kKind, rng);
+}
+
 std::vector<WorldFamily> BuildFamilies() {
   return {
       {"pinhole", CameraClass::kCentralFinite,
@@ -273,6 +284,42 @@ std::vector<WorldFamily> BuildFamilies() {
        "one pinhole at the origin and two convex spherical mirrors in front of it (catadioptric stereo): two "
        "different axes, so no line meets all rays",
        false, false, false, NoDefaults, NoCheck, MakeTwoSphereMirrors},
+      {"glc_pinhole", CameraClass::kCentralFinite,
+       "General Linear Camera (Yu-McMillan), pinhole type: the 2PP map (s,t) = (I + mu I)(u,v) + c, centre at depth "
+       "-1/mu, mu in [0.7, 1.5]; 640x480 GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kPinhole>},
+      {"glc_orthographic", CameraClass::kCentralInfinite,
+       "GLC, orthographic type: parallel rays from an 8 x 6 m uv rectangle; GLC pixel model", false, false, true,
+       NoDefaults, NoCheck, MakeGlc<GlcType::kOrthographic>},
+      {"glc_pencil", CameraClass::kAxialFinite,
+       "GLC, pencil type: J a Jordan block, every ray meets one (double) line; GLC pixel model", false, false, true,
+       NoDefaults, NoCheck, MakeGlc<GlcType::kPencil>},
+      {"glc_twisted_orthographic", CameraClass::kAxialInfinite,
+       "GLC, twisted orthographic type: J nilpotent, directions in one plane, no finite line; GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kTwistedOrthographic>},
+      {"glc_xslit", CameraClass::kXSlitFiniteFinite,
+       "GLC, XSlit type: J with two real eigenvalues, two slits at depths -1/mu_k; GLC pixel model", false, false,
+       true, NoDefaults, NoCheck, MakeGlc<GlcType::kXSlit>},
+      {"glc_pushbroom", CameraClass::kXSlitFiniteInfinite,
+       "GLC, pushbroom type: J = diag(0, mu), one slit plus directions in one plane (oblique, |W| in [0.3, 0.8]); "
+       "GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kPushbroom>},
+      {"glc_bilinear", CameraClass::kNonCentral,
+       "GLC, bilinear type: J with complex eigenvalues, no real line meets all rays (non-central only nominally: "
+       "a linear congruence); GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kBilinear>},
+      {"generic_grid_fisheye", CameraClass::kCentralFinite,
+       "generic per-pixel camera: a 40x40-node ray grid calibrated from a Kannala-Brandt fisheye (half-width 80-100 "
+       "deg), interpolated in its class; grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kFisheye>},
+      {"generic_grid_axial", CameraClass::kAxialFinite,
+       "generic per-pixel camera: ray grid of a fisheye whose entrance pupil moves along the axis by 0.05-0.15 m "
+       "theta^2 (non-single-viewpoint lens); grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kAxial>},
+      {"generic_grid_noncentral", CameraClass::kNonCentral,
+       "generic per-pixel camera: ray grid of a fisheye with an axial plus a tangential pupil shift (rays miss the "
+       "axis); grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kNonCentral>},
   };
 }
 

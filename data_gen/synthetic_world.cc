@@ -124,7 +124,7 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
   const Rigid3d pose = DrawMotion(options, &motion_rng);
   const Rigid3d c = options.random_local_frames
                         ? Rigid3d(motion_rng.UniformRotation(), motion_rng.NormalVector3(1.0))
-                        : Rigid3d::Identity();
+                        : camera->DefaultCanonicalFromLocal();
   const Rigid3d local_from_canonical = c.Inverse();
 
   // Plane of planar scenes: n . X = plane_d, patch spanned by plane_u, plane_v (drawn in any case).

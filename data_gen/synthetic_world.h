@@ -14,7 +14,8 @@
 //  - camera frame = canonical frame of the family's class (data_gen/world_camera.h); the motion is
 //    drawn there: canonical_cam2_from_cam1, X2_can = R X1_can + t;
 //  - local frame = the frame the rays are written in, canonical_from_local = C (X_can = R_c X_loc +
-//    t_c), the same for both views (identity unless random_local_frames);
+//    t_c), the same for both views (unless random_local_frames: WorldCamera::DefaultCanonicalFromLocal,
+//    the identity except for camera models, whose rays are written in the model's frame);
 //  - cam2_from_cam1 = C^-1 * canonical_cam2_from_cam1 * C: the ground truth in the local frames,
 //    X2 = R X1 + t (shared/RAYFILE.md), as written to the truth file.
 
@@ -53,8 +54,8 @@ struct SyntheticWorld {
   std::vector<Eigen::Vector3d> points1;  // true scene points, local frame of view 1
   std::vector<bool> is_outlier;
 
-  // Pixels of rays1 / rays2 when the camera has a pixel model and the local frame is the camera
-  // frame (not random_local_frames), empty otherwise: WorldCamera::Project of the written rays, so
+  // Pixels of rays1 / rays2 when the camera has a pixel model and the local frame is its default one
+  // (not random_local_frames), empty otherwise: WorldCamera::Project of the written rays, so
   // the model's ray of pixels1[i] is rays1[i].
   std::vector<Eigen::Vector2d> pixels1, pixels2;
 

@@ -23,11 +23,14 @@
 #include <Eigen/Core>
 
 #include "ncsfm/classify/camera_class.h"
+#include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {
+
+class CameraModel;  // ncsfm/camera/camera_model.h
 
 // Smallest distance (m) between a scene point and the origin of its ray, or a centre or slit.
 inline constexpr double kWorldMinClearance = 0.3;
@@ -73,6 +76,14 @@ class WorldCamera {
 
   // The camera's geometry for the ground-truth file, in the camera frame.
   virtual std::vector<CameraParameter> Parameters() const = 0;
+
+  // canonical_from_local of the frame the rays are written in when WorldOptions::random_local_frames is
+  // off: the identity (the camera frame itself) unless the camera is a camera model with a frame of its
+  // own (data_gen/model_camera.h), whose rays, pixels and camera file are then in that frame.
+  virtual Rigid3d DefaultCanonicalFromLocal() const { return Rigid3d::Identity(); }
+  // The camera model the rays come from, for camera files (nullptr: none). Its local frame is the frame
+  // of DefaultCanonicalFromLocal.
+  virtual const CameraModel* Model() const { return nullptr; }
 };
 
 // A set of pinholes, each with a centre, an orientation and a circular field of view: one pinhole
