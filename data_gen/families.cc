@@ -289,7 +289,7 @@ std::vector<WorldFamily> BuildFamilies() {
        "-1/mu, mu in [0.7, 1.5]; 640x480 GLC pixel model",
        false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kPinhole>},
       {"glc_orthographic", CameraClass::kCentralInfinite,
-       "GLC, orthographic type: parallel rays from an 8 x 6 m uv rectangle; GLC pixel model", false, false, true,
+       "GLC, orthographic type: parallel rays from an 18 x 13.5 m uv rectangle; GLC pixel model", false, false, true,
        NoDefaults, NoCheck, MakeGlc<GlcType::kOrthographic>},
       {"glc_pencil", CameraClass::kAxialFinite,
        "GLC, pencil type: J a Jordan block, every ray meets one (double) line; GLC pixel model", false, false, true,

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/SVD>
 #include <glog/logging.h>
 
 #include "data_gen/model_camera.h"
@@ -21,6 +22,10 @@ constexpr int kGlcWidth = 640;
 constexpr int kGlcHeight = 480;
 constexpr double kGlcF = 320.0;
 constexpr double kGlcMaxTilt = 0.1;
+// Half-widths of the uv rectangle: the image's short half-side (0.75 h_v) sees directions up to
+// tan = 0.75 * 0.93 = 0.7 (35 deg) along the least spread direction of J; 9 m along parallel directions.
+constexpr double kGlcSpread = 0.93;
+constexpr double kGlcParallelHalfWidth = 9.0;
 
 // Generic grids: 640 x 640 image, 40 x 40 nodes.
 constexpr int kGridImageSize = 640;
@@ -53,14 +58,13 @@ std::unique_ptr<WorldCamera> MakeGlcCamera(GlcType type, Random* rng) {
   CHECK(type != GlcType::kEpi) << "EPI GLCs have no Sturm class";
   Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
   Eigen::Vector2d c(rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt), rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt));
-  double hu = 0.45, hv = 0.45;
+  double hu = 0.0, hv = 0.0;
   const double angle = rng->Uniform(0.0, M_PI);
   const Eigen::Matrix2d r = Rotation2(angle);
   switch (type) {
     case GlcType::kPinhole: {
       const double mu = rng->Uniform(0.7, 1.5);
       j = mu * Eigen::Matrix2d::Identity();
-      hu = hv = 0.6 / mu;
       break;
     }
     case GlcType::kXSlit: {
@@ -84,18 +88,24 @@ std::unique_ptr<WorldCamera> MakeGlcCamera(GlcType type, Random* rng) {
       const double mu = rng->Uniform(0.7, 1.5);
       j(1, 1) = mu;
       c.x() = RandomSign(rng) * rng->Uniform(0.3, 0.8);
-      hu = 3.0;
+      hu = kGlcParallelHalfWidth;
+      hv = kGlcSpread / mu;
       break;
     }
     case GlcType::kTwistedOrthographic:
       j(0, 1) = RandomSign(rng) * rng->Uniform(0.08, 0.15);
-      hu = hv = 4.0;
+      hu = hv = kGlcParallelHalfWidth;
       break;
     case GlcType::kOrthographic:
-      hu = hv = 4.0;
+      hu = hv = kGlcParallelHalfWidth;
       break;
     case GlcType::kEpi:
       break;
+  }
+  if (hu == 0.0) {
+    // Types whose rays fan out in every direction: the least spread direction of J sees kGlcSpread.
+    const double sigma_min = Eigen::JacobiSVD<Eigen::Matrix2d>(j).singularValues()(1);
+    hu = hv = kGlcSpread / sigma_min;
   }
   GlcParams params;
   params.width = kGlcWidth;

@@ -8,7 +8,9 @@
 // GLCs (camera/glc.h; MATH.md §7). In the two-plane frame a ray meets z = 0 at (u, v) and z = 1 at
 // (s, t). Every family below is the affine map (s, t) = (u, v) + J (u, v) + c, i.e. the ray from (u, v, 0)
 // along (J (u, v) + c, 1), over a uv rectangle of half-widths (h_u, 0.75 h_v), seen by a 640 x 480 image
-// with f = 320 px per unit affine weight (generators at uv = (0, 0), (h_u, 0), (0, h_v)). At depth z the
+// with f = 320 px per unit affine weight (generators at uv = (0, 0), (h_u, 0), (0, h_v)); h_u = h_v =
+// 0.93 / sigma_min(J) (so that the image's short half-side sees 35 deg along J's least spread direction),
+// and 9 m along parallel directions (pushbroom: h_u; twisted orthographic, orthographic: both). At depth z the
 // rays' points are (I + z J)(u, v) + z c, so every ray meets a line at each depth z = -1/mu of a nonzero
 // real eigenvalue mu of J; the Jordan form of J gives the type (c is a small tilt, |c_i| <= 0.1, unless
 // said otherwise):
@@ -18,12 +20,11 @@
 //                                                                                    axial-finite
 //   bilinear              J = rho [[cos w, -sin w], [sin w, cos w]], rho in [0.8, 1.3], |w| in [0.3, 0.9]:
 //                         complex eigenvalues, no real line                           non-central (nominally)
-//   pushbroom             J = diag(0, mu), mu in [0.7, 1.5], |c_1| in [0.3, 0.8] (oblique: |W| = |c_1|),
-//                         h_u = 3 m: slit along x at depth -1/mu + the line at infinity   x-slit (fin + inf)
-//   twisted orthographic  J = [[0, k], [0, 0]], |k| in [0.08, 0.15], h_u = h_v = 4 m: one line at infinity
-//                                                                                    axial-infinite
-//   orthographic          J = 0, h_u = h_v = 4 m: parallel rays                       central-infinite
-// (R a uniform rotation of the uv plane; h_u = h_v = 0.6/mu for the pinhole and 0.45 m otherwise.)
+//   pushbroom             J = diag(0, mu), mu in [0.7, 1.5], |c_1| in [0.3, 0.8] (oblique: |W| = |c_1|):
+//                         slit along x at depth -1/mu + the line at infinity          x-slit (fin + inf)
+//   twisted orthographic  J = [[0, k], [0, 0]], |k| in [0.08, 0.15]: one line at infinity   axial-infinite
+//   orthographic          J = 0: parallel rays                                        central-infinite
+// (R a uniform rotation of the uv plane.)
 //
 // EPI (the eighth type, all rays in one plane) has no Sturm class and is not built here.
 //

@@ -15,13 +15,18 @@ bool ComputePoseCrb(const Trial& trial, PoseCrb* crb) {
   const CameraClass camera_class = trial.problem.camera_class;
   if (camera_class == CameraClass::kCentralInfinite || !(trial.noise_rad > 0.0)) return false;
   const TranslationErrorKind kind = TranslationErrorKindFor(camera_class);
-  const Eigen::Matrix3d& r = trial.cam2_from_cam1.rotation;
-  const Eigen::Vector3d& t = trial.cam2_from_cam1.translation;
+  // Translation parameters: all of dt, or (central-finite) dt in the plane ⟂ t. The direction of t is
+  // observable in a frame centred on the camera's centre, where the lost scale moves t along itself: the
+  // central-finite bound is computed in the canonical frame (as scoring.h measures that error), the others in
+  // the local frames.
+  const bool direction_only = kind == TranslationErrorKind::kDirectionDeg;
+  const Rigid3d frame = direction_only ? trial.canonical_from_local : Rigid3d::Identity();
+  const Rigid3d pose = frame * trial.cam2_from_cam1 * frame.Inverse();
+  const Eigen::Matrix3d& r = pose.rotation;
+  const Eigen::Vector3d& t = pose.translation;
   const double t_norm = t.norm();
   if (!(t_norm > 0.0)) return false;
 
-  // Translation parameters: all of dt, or (central-finite) dt in the plane ⟂ t.
-  const bool direction_only = kind == TranslationErrorKind::kDirectionDeg;
   const int p = direction_only ? 5 : 6;
   Eigen::MatrixXd basis_t(3, direction_only ? 2 : 3);
   if (direction_only) {
@@ -35,11 +40,11 @@ bool ComputePoseCrb(const Trial& trial, PoseCrb* crb) {
   const size_t n = trial.points1.size();
   for (size_t i = 0; i < n; ++i) {
     if (trial.is_outlier[i]) continue;
-    const Eigen::Vector3d& x = trial.points1[i];
+    const Eigen::Vector3d x = frame * trial.points1[i];
     const Eigen::Vector3d rx = r * x;
     const Eigen::Vector3d y = rx + t;
-    const Eigen::Vector3d d1 = x - trial.problem.rays1[i].origin;
-    const Eigen::Vector3d d2 = y - trial.problem.rays2[i].origin;
+    const Eigen::Vector3d d1 = x - frame * trial.problem.rays1[i].origin;
+    const Eigen::Vector3d d2 = y - frame * trial.problem.rays2[i].origin;
     const double r1 = d1.norm(), r2 = d2.norm();
     if (!(r1 > 0.0 && r2 > 0.0)) continue;
     const Eigen::Vector3d u1 = d1 / r1, u2 = d2 / r2;

@@ -19,7 +19,8 @@ namespace bench {
 //   rotation_rad: sqrt(trace Cov(dw)) >= RMS rotation error (radians);
 //   translation:  kRelative: sqrt(trace Cov(dt)) / |t|;
 //                 kDirectionDeg: the scale of t is not observable, so dt is restricted to the plane ⟂ t and the
-//                 bound is sqrt(trace Cov(dt_perp)) / |t| converted to degrees.
+//                 bound is sqrt(trace Cov(dt_perp)) / |t| converted to degrees, all in the canonical frame
+//                 (centre at the origin; pose C P C^-1 with C = trial.canonical_from_local).
 // For an unbiased efficient estimator with Gaussian errors, the median of error / bound is 0.67 (1-D) to 0.89
 // (isotropic 3-D): ~0.8 is "at the bound", and larger ratios measure the loss of efficiency.
 struct PoseCrb {

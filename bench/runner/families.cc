@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "data_gen/synthetic_world.h"
 #include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
@@ -15,6 +16,7 @@ struct FamilyInfo {
   Family family;
   const char* name;
   CameraClass camera_class;
+  const char* world_family = nullptr;  // data_gen family (data_gen/families.h), or a SyntheticCamera
 };
 
 constexpr FamilyInfo kFamilies[] = {
@@ -27,6 +29,14 @@ constexpr FamilyInfo kFamilies[] = {
     {Family::kPushbroomPerpendicular, "pushbroom-perp", CameraClass::kXSlitFiniteInfinite},
     {Family::kPinhole, "pinhole", CameraClass::kCentralFinite},
     {Family::kOrthographic, "orthographic", CameraClass::kCentralInfinite},
+    {Family::kGlcPinhole, "glc-pinhole", CameraClass::kCentralFinite, "glc_pinhole"},
+    {Family::kGlcXSlit, "glc-xslit", CameraClass::kXSlitFiniteFinite, "glc_xslit"},
+    {Family::kGlcPushbroom, "glc-pushbroom", CameraClass::kXSlitFiniteInfinite, "glc_pushbroom"},
+    {Family::kGlcPencil, "glc-pencil", CameraClass::kAxialFinite, "glc_pencil"},
+    {Family::kGlcTwistedOrthographic, "glc-twisted-ortho", CameraClass::kAxialInfinite, "glc_twisted_orthographic"},
+    {Family::kGridFisheye, "grid-fisheye", CameraClass::kCentralFinite, "generic_grid_fisheye"},
+    {Family::kGridAxial, "grid-axial", CameraClass::kAxialFinite, "generic_grid_axial"},
+    {Family::kGridNonCentral, "grid-noncentral", CameraClass::kNonCentral, "generic_grid_noncentral"},
 };
 
 const FamilyInfo& Info(Family family) {
@@ -111,6 +121,81 @@ bool MakeFrame(Family family, const SyntheticCamera& camera, const Rigid3d& cano
   return false;
 }
 
+// The canonical frame of a class from its canonical-frame geometry (canonical_frame.h) moved into the local
+// frame: C = canonical_from_local, x-slit parameters W, Y.
+bool FrameFromCanonical(CameraClass camera_class, const Rigid3d& canonical_from_local, double w, double y,
+                        CanonicalFrame* frame) {
+  const Rigid3d local_from_canonical = canonical_from_local.Inverse();
+  const Eigen::Matrix3d& r_lc = local_from_canonical.rotation;
+  const PluckerLine z_axis = PluckerLine::FromPointAndDirection(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ())
+                                 .Transformed(local_from_canonical);
+  switch (camera_class) {
+    case CameraClass::kNonCentral:
+      *frame = CanonicalFrameNonCentral();
+      return true;
+    case CameraClass::kAxialFinite:
+      return CanonicalFrameAxialFinite(z_axis, frame);
+    case CameraClass::kAxialInfinite:
+      return CanonicalFrameAxialInfinite(r_lc * Eigen::Vector3d::UnitX(), frame);
+    case CameraClass::kXSlitFiniteFinite: {
+      // Slit B through (0, Y, 0) along (X, 0, Z) with W = YZ/X: (Y, 0, W).
+      const PluckerLine slit_b = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0, y, 0), Eigen::Vector3d(y, 0, w))
+                                     .Transformed(local_from_canonical);
+      return CanonicalFrameXSlit(z_axis, slit_b, frame);
+    }
+    case CameraClass::kXSlitFiniteInfinite:
+      // Infinite slit (0, n) with n_c = (0, -W, 1): W = -n_c2 / n_c3.
+      return CanonicalFrameXSlitInfinite(z_axis, r_lc * Eigen::Vector3d(0.0, -w, 1.0).normalized(), frame);
+    case CameraClass::kCentralFinite:
+      return CanonicalFrameCentralFinite(local_from_canonical.translation, frame);
+    case CameraClass::kCentralInfinite:
+      return CanonicalFrameCentralInfinite(r_lc * Eigen::Vector3d::UnitZ(), frame);
+  }
+  return false;
+}
+
+// A trial of a data_gen family: GenerateWorld with the cell's parameters, seeded by the trial seed.
+bool MakeWorldTrial(const FamilyInfo& info, const SceneParameters& parameters, uint64_t seed, Trial* trial,
+                    std::string* error) {
+  WorldOptions options;
+  options.family = info.world_family;
+  options.num_correspondences = parameters.num_correspondences;
+  options.noise_rad = parameters.noise_px / parameters.focal_px;
+  options.outlier_ratio = parameters.outlier_ratio;
+  options.min_rotation_deg = parameters.min_rotation_rad * 180.0 / M_PI;
+  options.max_rotation_deg = parameters.max_rotation_rad * 180.0 / M_PI;
+  options.min_translation = parameters.min_translation;
+  options.max_translation = parameters.max_translation;
+  options.random_local_frames = parameters.random_local_frames;
+  options.focal_px = parameters.focal_px;
+  // The data_gen tests check every family's class; a benchmark cell must not fail on a rare seed.
+  options.verify_class = false;
+  options.seed = SplitMix64(seed);
+  SyntheticWorld world;
+  const Status status = GenerateWorld(options, &world);
+  if (!status.ok()) {
+    *error = std::string("family ") + info.name + ": " + status.ToString();
+    return false;
+  }
+  *trial = Trial();
+  trial->family = info.family;
+  trial->problem.rays1 = world.rays1;
+  trial->problem.rays2 = world.rays2;
+  trial->problem.camera_class = info.camera_class;
+  if (world.camera_class != info.camera_class ||
+      !FrameFromCanonical(info.camera_class, world.canonical_from_local, world.camera->xslit_w(),
+                          world.camera->xslit_y(), &trial->problem.frame)) {
+    *error = std::string("cannot build the canonical frame of family ") + info.name;
+    return false;
+  }
+  trial->cam2_from_cam1 = world.cam2_from_cam1;
+  trial->canonical_from_local = world.canonical_from_local;
+  trial->points1 = world.points1;
+  trial->is_outlier = world.is_outlier;
+  trial->noise_rad = options.noise_rad;
+  return true;
+}
+
 }  // namespace
 
 const std::vector<Family>& AllFamilies() {
@@ -134,6 +219,7 @@ std::optional<Family> FamilyFromName(const std::string& name) {
 CameraClass FamilyCameraClass(Family family) { return Info(family).camera_class; }
 
 bool MakeTrial(Family family, const SceneParameters& parameters, uint64_t seed, Trial* trial, std::string* error) {
+  if (Info(family).world_family != nullptr) return MakeWorldTrial(Info(family), parameters, seed, trial, error);
   Random rng(SplitMix64(seed));
   const SyntheticCamera camera = MakeCamera(family, &rng);
   SyntheticSceneOptions options;

@@ -15,7 +15,9 @@
 namespace ncsfm {
 namespace bench {
 
-// The synthetic camera families of the benchmark, each a SyntheticCamera of testing/synthetic_scene.h:
+// The synthetic camera families of the benchmark. The first nine are SyntheticCameras of
+// testing/synthetic_scene.h, the others cameras of data_gen (data_gen/families.h; their rays are made by
+// GenerateWorld with the same noise and outlier model, seeded by the trial seed):
 enum class Family {
   kRig,                     // "rig": non-central, 4 central cameras at random centres (N(0, 0.4^2) per axis)
   kRandomRays,              // "random-rays": non-central, a fresh origin per ray in a ball of radius 0.5
@@ -26,7 +28,22 @@ enum class Family {
   kPushbroomPerpendicular,  // "pushbroom-perp": the classic pushbroom, theta = pi/2, W = 0 (MATH.md §5)
   kPinhole,                 // "pinhole": central-finite
   kOrthographic,            // "orthographic": central-infinite (all rays parallel)
+  // General Linear Cameras (data_gen glc_*), the types whose two-view problem is well posed in their class:
+  kGlcPinhole,              // "glc-pinhole": central-finite
+  kGlcXSlit,                // "glc-xslit": x-slit, two finite slits
+  kGlcPushbroom,            // "glc-pushbroom": x-slit, finite + infinite (oblique, W != 0)
+  kGlcPencil,               // "glc-pencil": axial-finite
+  kGlcTwistedOrthographic,  // "glc-twisted-ortho": axial-infinite
+  // Generic per-pixel ray grids (data_gen generic_grid_*):
+  kGridFisheye,             // "grid-fisheye": central-finite, calibrated from a fisheye
+  kGridAxial,               // "grid-axial": axial-finite, a fisheye with a moving entrance pupil
+  kGridNonCentral,          // "grid-noncentral": non-central, a fisheye with a tangential pupil shift
 };
+// Left out of the benchmark (they are data_gen families): the GLC orthographic (central-infinite, like
+// "orthographic": only 4 of 7 pose components are observable), the GLC bilinear (nominally non-central,
+// but a linear congruence: the 17-point system has a 5-D null space, so no linear method applies) and
+// the EPI GLC (all rays in one plane: no Sturm class; only a motion in that plane is seen, and the
+// rotation out of the plane and the translation along its normal are unobservable). See bench/runner/README.md.
 
 // All families, in table order.
 const std::vector<Family>& AllFamilies();

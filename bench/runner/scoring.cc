@@ -58,12 +58,17 @@ void ComputePoseError(CameraClass camera_class, const Rigid3d& truth, const Rigi
       *rotation_deg = kRadToDeg * RotationAngleBetween(estimate.rotation, truth.rotation);
       *translation = (estimate.translation - truth.translation).norm() / t_norm;
       return;
-    case TranslationErrorKind::kDirectionDeg:
+    case TranslationErrorKind::kDirectionDeg: {
+      // Only the direction of t in a frame centred on the camera's centre (the canonical frame) is observable.
+      // A local frame whose origin is elsewhere gives t_loc = R_c^T ((R_can - I) t_c + t_can), which depends on
+      // the lost scale of t_can, so the directions are compared in the canonical frame.
+      const Rigid3d& c = canonical_from_local;
+      const Eigen::Vector3d t_true = (c * truth * c.Inverse()).translation;
+      const Eigen::Vector3d t_est = (c * estimate * c.Inverse()).translation;
       *rotation_deg = kRadToDeg * RotationAngleBetween(estimate.rotation, truth.rotation);
-      *translation = estimate.translation.norm() > 0.0
-                         ? kRadToDeg * AngleBetweenVectors(estimate.translation, truth.translation)
-                         : 180.0;
+      *translation = t_est.norm() > 0.0 ? kRadToDeg * AngleBetweenVectors(t_est, t_true) : 180.0;
       return;
+    }
     case TranslationErrorKind::kPerpendicularRelative: {
       const Rigid3d& c = canonical_from_local;
       const Rigid3d truth_canonical = c * truth * c.Inverse();

@@ -12,7 +12,8 @@ namespace bench {
 // How the translation error is measured, by what the class can observe (MATH.md §5):
 enum class TranslationErrorKind {
   kRelative,               // |t_est - t| / |t| (metric translation observable: non-central, axial, x-slit)
-  kDirectionDeg,           // angle between t_est and t, degrees (central-finite: scale lost; sign kept)
+  kDirectionDeg,           // angle between t_est and t, degrees, in the canonical frame (central-finite: scale
+                           // lost; sign kept)
   kPerpendicularRelative,  // |t_perp,est - t_perp| / |t|, all in the canonical frame (central-infinite, see below)
 };
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/util/random.h"
 
 namespace ncsfm {
 namespace bench {
@@ -64,6 +65,34 @@ TEST(Crb, ScalesWithTheInformation) {
     EXPECT_NEAR(twice.translation * std::sqrt(2.0), base.translation, 1e-9 * base.translation);
     EXPECT_NEAR(junk.rotation_rad, base.rotation_rad, 1e-12 * base.rotation_rad);
     EXPECT_NEAR(noisier.translation, 3.0 * base.translation, 1e-9 * base.translation);
+  }
+}
+
+// The bound describes the data, not the frame they are written in: moving every ray and point of a trial
+// into another local frame (and the pose and canonical frame with them) leaves it unchanged, central-finite
+// included, whose translation-direction bound lives in the canonical frame.
+TEST(Crb, DoesNotDependOnTheLocalFrame) {
+  Random rng(5);
+  for (Family f : {Family::kPinhole, Family::kGlcPinhole, Family::kGridFisheye, Family::kRig, Family::kGlcXSlit}) {
+    SCOPED_TRACE(FamilyName(f));
+    const Trial trial = MakeTestTrial(f, 40, 1.0, 0.0, 3);
+    const Rigid3d moved_from_local(rng.UniformRotation(), rng.NormalVector3(2.0));
+    const Rigid3d local_from_moved = moved_from_local.Inverse();
+    Trial moved = trial;
+    moved.cam2_from_cam1 = moved_from_local * trial.cam2_from_cam1 * local_from_moved;
+    moved.canonical_from_local = trial.canonical_from_local * local_from_moved;
+    for (size_t i = 0; i < trial.points1.size(); ++i) {
+      moved.points1[i] = moved_from_local * trial.points1[i];
+      moved.problem.rays1[i] = trial.problem.rays1[i].Transformed(moved_from_local);
+      moved.problem.rays2[i] = trial.problem.rays2[i].Transformed(moved_from_local);
+    }
+    PoseCrb a, b;
+    ASSERT_TRUE(ComputePoseCrb(trial, &a));
+    ASSERT_TRUE(ComputePoseCrb(moved, &b));
+    EXPECT_NEAR(b.rotation_rad, a.rotation_rad, 1e-6 * a.rotation_rad);
+    if (FamilyCameraClass(f) == CameraClass::kCentralFinite) {
+      EXPECT_NEAR(b.translation, a.translation, 1e-6 * a.translation);
+    }
   }
 }
 

@@ -19,7 +19,7 @@ TEST(Families, NamesRoundTrip) {
     ASSERT_TRUE(FamilyFromName(FamilyName(f)).has_value());
     EXPECT_EQ(*FamilyFromName(FamilyName(f)), f);
   }
-  EXPECT_EQ(names.size(), 9u);
+  EXPECT_EQ(names.size(), 17u);
   EXPECT_FALSE(FamilyFromName("fisheye").has_value());
   EXPECT_EQ(FamilyCameraClass(Family::kStereoBar), CameraClass::kAxialFinite);
   EXPECT_EQ(FamilyCameraClass(Family::kPushbroomPerpendicular), CameraClass::kXSlitFiniteInfinite);

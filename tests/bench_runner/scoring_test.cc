@@ -31,6 +31,23 @@ TEST(Scoring, RelativeErrorForMetricClasses) {
   EXPECT_EQ(TranslationErrorKindFor(CameraClass::kXSlitFiniteInfinite), TranslationErrorKind::kRelative);
 }
 
+// In a local frame whose origin is not the centre, the local t of a correctly estimated pose with another
+// scale points elsewhere; the direction error is measured in the canonical frame, where it is zero.
+TEST(Scoring, DirectionErrorForCentralFiniteIsMeasuredInTheCanonicalFrame) {
+  Random rng(4);
+  const Rigid3d canonical_from_local(rng.UniformRotation(), Eigen::Vector3d(0.3, -1.2, 0.7));
+  const Rigid3d truth_can(rng.RotationWithAngle(0.4), Eigen::Vector3d(0.2, 0.5, 1.0));
+  const Rigid3d scaled_can(truth_can.rotation, 3.0 * truth_can.translation);
+  const Rigid3d local_from_canonical = canonical_from_local.Inverse();
+  const Rigid3d truth = local_from_canonical * truth_can * canonical_from_local;
+  const Rigid3d scaled = local_from_canonical * scaled_can * canonical_from_local;
+  ASSERT_GT(AngleBetweenVectors(truth.translation, scaled.translation), 2.0 * kDeg);  // the local t differ
+  double rot, trans;
+  ComputePoseError(CameraClass::kCentralFinite, truth, canonical_from_local, scaled, &rot, &trans);
+  EXPECT_NEAR(rot, 0.0, 1e-6);
+  EXPECT_NEAR(trans, 0.0, 1e-6);
+}
+
 TEST(Scoring, DirectionErrorForCentralFiniteIgnoresScaleButNotSign) {
   const Rigid3d truth(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 2.0));
   double rot, trans;
