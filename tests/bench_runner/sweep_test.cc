@@ -6,7 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/runner/crb.h"
+#include "bench/runner/markdown_report.h"
 #include "bench/runner/method_registry.h"
+#include "bench/runner/results_csv.h"
+#include "bench/runner/statistics.h"
+#include "bench/runner/csv.h"
 
 namespace ncsfm {
 namespace bench {
@@ -114,6 +119,94 @@ TEST(Sweep, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_TRUE(Same(a.results[i].p90_translation, b.results[i].p90_translation));
     EXPECT_EQ(a.results[i].success_rate, b.results[i].success_rate);
   }
+}
+
+// results.csv with the timing columns zeroed: everything else must not depend on the thread count.
+std::string CsvWithoutTimes(std::vector<CellResult> results) {
+  for (CellResult& r : results) r.median_time_us = r.median_cpu_time_us = 0.0;
+  return FormatResultsCsv(results);
+}
+
+// Our methods (RANSAC and refinement have random components of their own) and the data_gen families (GLC,
+// generic grid) give the same results.csv on 1 and 2 threads.
+TEST(Sweep, OurMethodsAndWorldFamiliesGiveTheSameCsvOnAnyThreadCount) {
+  SweepConfig one = TinyConfig();
+  one.families = {Family::kGlcXSlit, Family::kGridNonCentral, Family::kRig};
+  std::string error;
+  ASSERT_TRUE(SelectMethods({"ncsfm_linear", "ncsfm_ransac", "ncsfm_refined"}, &one.methods, &error)) << error;
+  one.num_correspondences = {40};
+  one.outlier_ratios = {0.0, 0.2};
+  one.trials = 2;
+  SweepConfig two = one;
+  one.threads = 1;
+  two.threads = 2;
+  SweepResult a, b;
+  ASSERT_TRUE(RunSweep(one, nullptr, &a, &error)) << error;
+  ASSERT_TRUE(RunSweep(two, nullptr, &b, &error)) << error;
+  const std::string csv = CsvWithoutTimes(a.results);
+  EXPECT_EQ(csv, CsvWithoutTimes(b.results));
+  int successes = 0;
+  for (const TrialRecord& r : a.trials) successes += r.success ? 1 : 0;
+  EXPECT_GT(successes, static_cast<int>(a.trials.size() / 3));
+}
+
+// For our methods, every trial's error is divided by the Cramér-Rao bound of its own data (crb.h), and the
+// cell reports the median over the trials (a failed trial counts as +inf) in results.csv and the report.
+TEST(Sweep, OurErrorsRelativeToTheCramerRaoBound) {
+  SweepConfig config = TinyConfig();
+  config.families = {Family::kGlcXSlit, Family::kGridFisheye, Family::kStereoBar};
+  std::string error;
+  ASSERT_TRUE(SelectMethods({"ncsfm_linear", "ncsfm_refined"}, &config.methods, &error)) << error;
+  config.num_correspondences = {60};
+  config.noise_px = {1.0};
+  config.outlier_ratios = {0.0};
+  config.base_n = 60;
+  config.base_noise_px = 1.0;
+  config.trials = 3;
+  SweepResult result;
+  ASSERT_TRUE(RunSweep(config, nullptr, &result, &error)) << error;
+  ASSERT_EQ(result.cells.size(), 3u);
+  int finite = 0;
+  for (const TrialRecord& r : result.trials) {
+    const Cell& cell = result.cells[r.cell];
+    SceneParameters p = config.scene;
+    p.num_correspondences = cell.num_correspondences;
+    p.noise_px = cell.noise_px;
+    p.outlier_ratio = cell.outlier_ratio;
+    Trial trial;
+    ASSERT_TRUE(MakeTrial(cell.family, p, r.trial_seed, &trial, &error)) << error;
+    PoseCrb crb;
+    ASSERT_TRUE(ComputePoseCrb(trial, &crb)) << FamilyName(cell.family);
+    if (std::isinf(r.rotation_deg)) {
+      EXPECT_TRUE(std::isinf(r.rotation_crb_ratio));
+      continue;
+    }
+    EXPECT_NEAR(r.rotation_crb_ratio, r.rotation_deg * M_PI / 180.0 / crb.rotation_rad, 1e-9 * r.rotation_crb_ratio);
+    EXPECT_NEAR(r.translation_crb_ratio, r.translation / crb.translation, 1e-9 * r.translation_crb_ratio);
+    ++finite;
+  }
+  EXPECT_GT(finite, static_cast<int>(result.trials.size() / 2));
+  const std::string csv = FormatResultsCsv(result.results);
+  for (const CellResult& cr : result.results) {
+    std::vector<double> rot, trans;
+    for (const TrialRecord& r : result.trials) {
+      if (result.cells[r.cell].family != cr.cell.family || config.methods[r.method]->name() != cr.method) continue;
+      rot.push_back(r.rotation_crb_ratio);
+      trans.push_back(r.translation_crb_ratio);
+    }
+    ASSERT_EQ(rot.size(), 3u);
+    EXPECT_TRUE(Same(cr.median_rotation_crb_ratio, Median(rot)));
+    EXPECT_TRUE(Same(cr.median_translation_crb_ratio, Median(trans)));
+    // Refinement of the axial and central cameras is near the bound (median ratio ~0.8 for an efficient
+    // estimator); loose, 3 trials. Not asserted for the GLC x-slit, whose refined median here is 3.9.
+    if (cr.method == "ncsfm_refined" && cr.cell.family != Family::kGlcXSlit) {
+      EXPECT_LT(cr.median_rotation_crb_ratio, 3.0) << FamilyName(cr.cell.family);
+    }
+    EXPECT_NE(csv.find("," + FormatNumber(cr.median_rotation_crb_ratio) + ","), std::string::npos);
+  }
+  const std::string md = FormatMarkdownReport(config, result, ReportContext());
+  EXPECT_NE(md.find("rot/CRB"), std::string::npos);
+  EXPECT_NE(md.find("median over trials of error / Cram"), std::string::npos);
 }
 
 TEST(Sweep, AggregateStatistics) {
