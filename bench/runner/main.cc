@@ -28,8 +28,9 @@
 #include "bench/runner/timed_call.h"
 
 DEFINE_string(preset, "quick",
-              "quick (4 trials, RANSAC capped at 100 iterations: about 1 min of CPU per core on 2 cores), full "
-              "(50 trials, wide sweeps, OpenGV's default cap of 1000 iterations: hours) or none (flags only)");
+              "quick (4 trials, RANSAC capped at 100 iterations: about 1.7 min of CPU per core on 2 cores), full "
+              "(8 trials, wider sweeps, RANSAC cap 200, 1 s per call: about 10 min of CPU per core) or none (flags "
+              "only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
 DEFINE_string(n, "30,100,300", "N values (correspondences) of the N sweep (preset)");
@@ -111,8 +112,10 @@ bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (name == "quick") {
     *preset = {"30,100,300", "0,0.5,1,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
   } else if (name == "full") {
-    *preset = {"20,30,50,100,200,500,1000", "0,0.25,0.5,1,2,4", "0,0.1,0.2,0.3,0.4,0.5", 100, 0.5, 0.0, 50,
-               2000.0, 1000};
+    // Every family on every axis, sized to finish in about 30-40 min on the shared 2-core machine (measured:
+    // README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
+    // 2 s per call) needed about 8 hours of CPU with 17 families.
+    *preset = {"20,50,100,300,1000", "0,0.5,1,2,4", "0,0.1,0.25,0.5", 100, 0.5, 0.0, 8, 1000.0, 200};
   } else if (name == "none") {
     *preset = {FLAGS_n, FLAGS_noise_px, FLAGS_outlier_ratio, FLAGS_base_n, FLAGS_base_noise_px,
                FLAGS_base_outlier_ratio, FLAGS_trials, FLAGS_time_limit_ms, FLAGS_ransac_max_iterations};
