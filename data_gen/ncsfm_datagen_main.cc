@@ -53,8 +53,10 @@ DEFINE_double(max_view_angle_deg, kDefaults.max_view_angle_deg,
               "stereo_bar, rig, rig_divergent).");
 DEFINE_uint64(seed, kDefaults.seed, "Random seed: the same flags and seed give the same bytes.");
 DEFINE_string(out, "", "Output prefix (required): writes PREFIX.rays and PREFIX.truth.json.");
-DEFINE_bool(matches, false, "Also write PREFIX.matches, the pixels of the rays (families with a pixel model: pinhole; "
-            "not with --random_local_frames).");
+DEFINE_bool(matches, false, "Also write PREFIX.matches, the pixels of the rays (families with a pixel model: pinhole, "
+            "glc_*, generic_grid_*; not with --random_local_frames).");
+DEFINE_bool(camera_file, false, "Also write PREFIX.camera.json, the camera file of the model the rays come from "
+            "(glc_*, generic_grid_*: with PREFIX.matches it reproduces the rays; not with --random_local_frames).");
 DEFINE_bool(verify_class, kDefaults.verify_class,
             "Check that ClassifyRays assigns the generated rays the family's class (exit 1 if not).");
 
@@ -73,7 +75,8 @@ const char kUsage[] =
     "Outputs: PREFIX.rays (ray correspondences, shared/RAYFILE.md, with '# camera:', '# source:' and\n"
     "'# units: m' metadata), PREFIX.truth.json (the ground truth in the calibration tool's result format:\n"
     "camera class, cam2_from_cam1 with X2 = R X1 + t, inliers, the RMS angular noise, unobservable pose\n"
-    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches with --matches.\n"
+    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches with --matches, PREFIX.camera.json\n"
+    "with --camera_file.\n"
     "Exit codes: 0 ok, 2 bad flags or usage, 1 the scene cannot be generated or written.";
 
 int Usage(const std::string& message) {
@@ -200,6 +203,9 @@ int main(int argc, char** argv) {
     if (!family->has_pixel_model) return Usage("--matches: family " + options.family + " has no pixel model");
     if (options.random_local_frames) return Usage("--matches cannot be combined with --random_local_frames");
   }
+  if (FLAGS_camera_file && options.random_local_frames) {
+    return Usage("--camera_file cannot be combined with --random_local_frames");
+  }
 
   ncsfm::SyntheticWorld world;
   const ncsfm::Status status = ncsfm::GenerateWorld(options, &world);
@@ -217,6 +223,15 @@ int main(int argc, char** argv) {
             << ncsfm::CameraClassName(world.camera_class) << ", RMS noise "
             << ncsfm::internal::ShortestDouble(world.rms_angular_noise_rad * 180.0 / M_PI) << " deg), " << paths.truth;
   if (!paths.matches.empty()) std::cout << ", " << paths.matches;
+  if (FLAGS_camera_file) {
+    std::string camera_path;
+    if (!ncsfm::WriteWorldCameraFile(world, FLAGS_out, &camera_path, &error)) {
+      std::cout << "\n";
+      std::cerr << "ncsfm_datagen: --camera_file: " << error << "\n";
+      return kExitFailure;
+    }
+    std::cout << ", " << camera_path;
+  }
   std::cout << "\n";
   return kExitOk;
 }

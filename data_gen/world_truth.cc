@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "data_gen/number_text.h"
+#include "ncsfm/camera/camera_file.h"
+#include "ncsfm/camera/camera_model.h"
 #include "ncsfm/util/atomic_file.h"
 
 #ifndef NCSFM_DATAGEN_VERSION
@@ -225,11 +227,36 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
   matches->clear();
   matches->pixels1 = world.pixels1;
   matches->pixels2 = world.pixels2;
-  matches->metadata = {{"pixel_model", "pinhole: x = f X/Z, y = f Y/Z in the camera frame (the rays' frame)"},
-                       {"focal_px", ShortestDouble(world.options.focal_px)},
-                       {"principal_point_px", "0 0"},
-                       {"family", world.options.family},
-                       {"source", WorldCommandLine(world.options)}};
+  const CameraModel* model = world.camera != nullptr ? world.camera->Model() : nullptr;
+  if (model != nullptr) {
+    matches->metadata = {{"pixel_model", "camera model " + model->model_name() +
+                                             " (ncsfm_datagen --camera_file: PREFIX.camera.json); its ray of a "
+                                             "pixel is the written ray, in the model's frame"},
+                         {"image_size_px", std::to_string(model->width()) + " " + std::to_string(model->height())}};
+  } else {
+    matches->metadata = {{"pixel_model", "pinhole: x = f X/Z, y = f Y/Z in the camera frame (the rays' frame)"},
+                         {"focal_px", ShortestDouble(world.options.focal_px)},
+                         {"principal_point_px", "0 0"}};
+  }
+  matches->metadata.push_back({"family", world.options.family});
+  matches->metadata.push_back({"source", WorldCommandLine(world.options)});
+  return true;
+}
+
+bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix, std::string* path,
+                          std::string* error) {
+  const CameraModel* model = world.camera != nullptr ? world.camera->Model() : nullptr;
+  if (model == nullptr) {
+    *error = "family " + world.options.family + ": no camera model, so no camera file";
+    return false;
+  }
+  if (world.options.random_local_frames) {
+    *error = "family " + world.options.family + ": the rays are in a random local frame, not the camera model's";
+    return false;
+  }
+  const std::string camera_path = Join(prefix, ".camera.json");
+  if (!WriteCameraFile(camera_path, *model, error)) return false;
+  *path = camera_path;
   return true;
 }
 

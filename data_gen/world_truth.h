@@ -7,7 +7,8 @@
 //                      `# family: <world family>`, `# source: ncsfm_datagen <arguments>`;
 //   PREFIX.truth.json  the ground truth, shaped like the calibration tool's result (io/result_json.h)
 //                      so that result and truth compare key by key, plus a "generator" object;
-//   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h).
+//   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h);
+//   PREFIX.camera.json (optional, families built on a camera model) the camera file of the model.
 // The bytes depend only on the world (hence on the WorldOptions), not on the prefix or the time.
 
 #include <string>
@@ -48,6 +49,14 @@ RayCorrespondences WorldRayCorrespondences(const SyntheticWorld& world);
 // The pixels (SyntheticWorld::pixels1/2) with metadata describing the pixel model; false if the
 // world has no pixels.
 bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches);
+
+// Writes PREFIX.camera.json, the camera file (camera/camera_file.h) of a family built on a camera model
+// (data_gen/model_camera.h: GLC, generic grid; a grid also writes its ray-grid side file
+// PREFIX.camera.grid). With the pixel matches it reproduces the rays: the model's ray of pixels1[i] is
+// rays1[i] (to round-off). Fails (false, *error) for families without a camera model and for
+// random_local_frames (the rays are then not in the model's frame). *path is the JSON file written.
+bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix, std::string* path,
+                          std::string* error);
 
 struct WorldFilePaths {
   std::string rays;     // PREFIX.rays

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "data_gen_test_util.h"
+#include "ncsfm/camera/camera_file.h"
+#include "ncsfm/camera/pixel_matches.h"
 #include "ncsfm/io/match_file.h"
 #include "ncsfm/io/ray_file.h"
 #include "ncsfm/io/result_json.h"
@@ -227,6 +229,54 @@ TEST_F(WorldTruthTest, PinholeMatchesAreThePixelsOfTheRays) {
     EXPECT_LT((d1 - w.rays1[i].direction).norm(), kPixelTol) << i;
     EXPECT_LT((d2 - w.rays2[i].direction).norm(), kPixelTol) << i;
   }
+}
+
+// For the families built on camera models the camera file and the pixel matches reproduce the rays: reading
+// both back and mapping the pixels through the model gives the written rays (noisy ones included).
+TEST_F(WorldTruthTest, CameraFileAndMatchesReproduceTheRays) {
+  constexpr double kDirectionTol = 1e-9;   // unit directions
+  constexpr double kDistanceTol = 1e-9;    // m: the model's ray passes through the written origin
+  for (const char* family : {"glc_pinhole", "glc_orthographic", "glc_pencil", "glc_twisted_orthographic",
+                             "glc_xslit", "glc_pushbroom", "glc_bilinear", "generic_grid_fisheye",
+                             "generic_grid_axial", "generic_grid_noncentral"}) {
+    SCOPED_TRACE(family);
+    WorldOptions o = Options(family, 3);
+    o.num_correspondences = 60;
+    o.noise_rad = 1e-3;
+    o.outlier_ratio = 0.1;
+    const SyntheticWorld w = Generate(o);
+    ASSERT_EQ(w.pixels1.size(), w.rays1.size());
+    const WorldFilePaths paths = Write(w, family, /*matches=*/true);
+    std::string camera_path, error;
+    ASSERT_TRUE(WriteWorldCameraFile(w, Path(family), &camera_path, &error)) << error;
+    EXPECT_EQ(camera_path, Path(std::string(family) + ".camera.json"));
+    const std::unique_ptr<CameraModel> camera = ReadCameraFile(camera_path, &error);
+    ASSERT_NE(camera, nullptr) << error;
+    EXPECT_EQ(camera->camera_class(), w.camera_class);
+    PixelMatches m;
+    RayCorrespondences rays;
+    ASSERT_TRUE(ReadMatchFile(paths.matches, &m, &error)) << error;
+    ASSERT_TRUE(ReadRayFile(paths.rays, &rays, &error)) << error;
+    std::vector<Ray> rays1, rays2;
+    ASSERT_TRUE(RaysFromPixelMatches(*camera, *camera, m.pixels1, m.pixels2, &rays1, &rays2, &error)) << error;
+    ASSERT_EQ(rays1.size(), rays.rays1.size());
+    for (std::size_t i = 0; i < rays1.size(); ++i) {
+      for (const auto& [model_ray, written] : {std::make_pair(rays1[i], rays.rays1[i]), std::make_pair(rays2[i], rays.rays2[i])}) {
+        const Eigen::Vector3d d = written.direction.normalized();
+        EXPECT_LT((model_ray.direction.normalized() - d).norm(), kDirectionTol) << "row " << i;
+        const Eigen::Vector3d v = written.origin - model_ray.origin;
+        EXPECT_LT((v - v.dot(d) * d).norm(), kDistanceTol) << "row " << i;
+      }
+    }
+  }
+  // No model, or rays not in the model's frame: no camera file.
+  std::string path, error;
+  EXPECT_FALSE(WriteWorldCameraFile(Generate(Options("rig", 1)), Path("rig"), &path, &error));
+  EXPECT_THAT(error, HasSubstr("no camera model"));
+  WorldOptions local = Options("glc_xslit", 1);
+  local.random_local_frames = true;
+  EXPECT_FALSE(WriteWorldCameraFile(Generate(local), Path("glc"), &path, &error));
+  EXPECT_THAT(error, HasSubstr("random local frame"));
 }
 
 TEST_F(WorldTruthTest, WritingFailuresAreReported) {
