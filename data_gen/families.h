@@ -6,12 +6,12 @@
 // (data_gen/world_camera.h). The factory draws the family's free geometry (rig layout, slit
 // angles, mirror size) from the seeded Random it is given, so a seed fixes the camera.
 //
-// Adding a family (e.g. the catadioptric, GLC and generic per-pixel models of the camera module
-// when it lands) takes one row in families.cc plus, if no existing WorldCamera fits, one WorldCamera
-// implementation. For a model that maps pixels to rays, RayThrough(point) is the model's projection
-// of the point (in the model's frame, which must be moved to its class's canonical frame, MATH.md §6)
-// followed by the ray of that pixel; Project() is the projection itself, so pixel-match files come
-// for free. The rest (motions, noise, outliers, files, verification of the class) is generic.
+// Adding a family takes one row in families.cc plus, if no existing WorldCamera fits, one WorldCamera
+// implementation. A camera model of ncsfm/camera (pixels to rays) needs none: ModelWorldCamera
+// (data_gen/model_camera.h) sees a point along the model's ray of the point's projection, in the
+// model's canonical frame, and gives pixel matches and a camera file for free; the GLC and generic-grid
+// families (data_gen/model_families.h) are built that way. The rest (motions, noise, outliers, files,
+// verification of the class) is generic.
 
 #include <memory>
 #include <string>

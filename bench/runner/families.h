@@ -28,10 +28,13 @@ enum class Family {
   kPushbroomPerpendicular,  // "pushbroom-perp": the classic pushbroom, theta = pi/2, W = 0 (MATH.md §5)
   kPinhole,                 // "pinhole": central-finite
   kOrthographic,            // "orthographic": central-infinite (all rays parallel)
-  // General Linear Cameras (data_gen glc_*), the types whose two-view problem is well posed in their class:
+  // General Linear Cameras (data_gen glc_*) whose two-view pose is observable (finite Cramér-Rao bound):
   kGlcPinhole,              // "glc-pinhole": central-finite
   kGlcXSlit,                // "glc-xslit": x-slit, two finite slits
   kGlcPushbroom,            // "glc-pushbroom": x-slit, finite + infinite (oblique, W != 0)
+  // These two are observable too, but their rays span only 4 of the 5 reduced coordinates of their class
+  // (a linear congruence), so the class's linear system is rank-deficient: nullity 4 for E_af (16-point)
+  // on pencil data, 2 for E_ai (11-point) on twisted-orthographic data. Kept as stress tests of that.
   kGlcPencil,               // "glc-pencil": axial-finite
   kGlcTwistedOrthographic,  // "glc-twisted-ortho": axial-infinite
   // Generic per-pixel ray grids (data_gen generic_grid_*):
@@ -39,11 +42,12 @@ enum class Family {
   kGridAxial,               // "grid-axial": axial-finite, a fisheye with a moving entrance pupil
   kGridNonCentral,          // "grid-noncentral": non-central, a fisheye with a tangential pupil shift
 };
-// Left out of the benchmark (they are data_gen families): the GLC orthographic (central-infinite, like
-// "orthographic": only 4 of 7 pose components are observable), the GLC bilinear (nominally non-central,
-// but a linear congruence: the 17-point system has a 5-D null space, so no linear method applies) and
-// the EPI GLC (all rays in one plane: no Sturm class; only a motion in that plane is seen, and the
-// rotation out of the plane and the translation along its normal are unobservable). See bench/runner/README.md.
+// Left out of the benchmark: the GLC orthographic (central-infinite like "orthographic": only 4 of 7 pose
+// components are observable, MATH.md §5), the GLC bilinear (non-central only nominally: a linear congruence
+// with no real transversal, the 17-point system has a 5-D null space and no class-specific linear method
+// exists) and the EPI GLC (all rays in one plane: no Sturm class, ClassifyRays reports it degenerate; only
+// motions within that plane give correspondences, and the rotation out of it and the translation along its
+// normal are unobservable; not a data_gen family either). See bench/runner/README.md.
 
 // All families, in table order.
 const std::vector<Family>& AllFamilies();

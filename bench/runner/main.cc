@@ -114,7 +114,7 @@ bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   } else if (name == "full") {
     // Every family on every axis, sized to finish in about 30-40 min on the shared 2-core machine (measured:
     // README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
-    // 2 s per call) needed about 8 hours of CPU with 17 families.
+    // 2 s per call) was estimated at 8 or more hours of CPU with 17 families.
     *preset = {"20,50,100,300,1000", "0,0.5,1,2,4", "0,0.1,0.25,0.5", 100, 0.5, 0.0, 8, 1000.0, 200};
   } else if (name == "none") {
     *preset = {FLAGS_n, FLAGS_noise_px, FLAGS_outlier_ratio, FLAGS_base_n, FLAGS_base_noise_px,
