@@ -213,6 +213,9 @@ int main(int argc, char** argv) {
     std::cerr << "ncsfm_datagen: cannot generate the scene: " << status.ToString() << "\n";
     return status.code() == ncsfm::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
   }
+  if (FLAGS_camera_file && world.camera->Model() == nullptr) {
+    return Usage("--camera_file: family " + options.family + " is not built on a camera model (glc_*, generic_grid_*)");
+  }
   ncsfm::WorldFilePaths paths;
   if (!ncsfm::WriteWorldFiles(world, FLAGS_out, FLAGS_matches, &paths, &error)) {
     std::cerr << "ncsfm_datagen: " << error << "\n";

@@ -55,6 +55,19 @@ if(CASE STREQUAL "success")
     endif()
   endforeach()
 
+  # A GLC with pixel matches and its camera file; a generic grid's camera file has a ray-grid side file.
+  run(0 "wrote .*g\\.rays \\(50 correspondences, 0 outliers, x-slit-finite-finite.*g\\.matches, .*g\\.camera\\.json"
+      --family=glc_xslit --num_correspondences=50 --noise_px=0.5 --matches --camera_file --seed=2 --out=${d}/g)
+  file(READ "${d}/g.camera.json" camera)
+  string(FIND "${camera}" "\"model\": \"glc\"" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "g.camera.json is not a GLC camera file:\n${camera}")
+  endif()
+  run(0 "camera\\.json" --family=generic_grid_axial --num_correspondences=20 --camera_file --seed=2 --out=${d}/h)
+  if(NOT EXISTS "${d}/h.camera.grid")
+    message(FATAL_ERROR "the generic grid's camera file has no ray-grid side file h.camera.grid")
+  endif()
+
   # The same flags in another order and the same seed: the same bytes; another seed: others.
   run(0 "" --out=${d}/b --seed=3 --outlier_ratio=0.1 --focal_px=800 --noise_px=1 --num_correspondences=120 --family=rig)
   expect_same("${d}/a.rays" "${d}/b.rays")
@@ -93,6 +106,9 @@ elseif(CASE STREQUAL "usage")
   run(2 "unknown family 'nope'" --family=nope --out=${d}/x)
   run(2 "unknown --motion 'sideways'" --family=rig --motion=sideways --out=${d}/x)
   run(2 "motion coincident_axes does not apply to family rig" --family=rig --motion=coincident_axes --out=${d}/x)
+  run(2 "--camera_file: family rig is not built on a camera model" --family=rig --camera_file --out=${d}/x)
+  run(2 "--camera_file cannot be combined with --random_local_frames" --family=glc_xslit --camera_file
+      --random_local_frames --out=${d}/x)
   run(2 "not both" --family=rig --noise_px=1 --noise_rad=0.001 --out=${d}/x)
   run(2 "outlier_ratio must be in" --family=rig --outlier_ratio=2 --out=${d}/x)
   run(2 "num_cameras does not apply to family xslit" --family=xslit --num_cameras=3 --out=${d}/x)
@@ -116,7 +132,7 @@ elseif(CASE STREQUAL "help")
   run(0 "" --help)
   foreach(flag family list_families motion num_correspondences noise_px focal_px noise_rad outlier_ratio
           min_rotation_deg max_rotation_deg min_translation max_translation min_depth max_depth planar
-          random_local_frames num_cameras max_view_angle_deg seed out matches verify_class)
+          random_local_frames num_cameras max_view_angle_deg seed out matches camera_file verify_class)
     string(FIND "${last_output}" "-${flag} (" pos)
     if(pos EQUAL -1)
       message(FATAL_ERROR "--help does not document --${flag}:\n${last_output}")
@@ -128,7 +144,9 @@ elseif(CASE STREQUAL "help")
   endif()
   run(0 "two_sphere_mirrors  \\[non-central\\]" --list_families)
   foreach(family pinhole orthographic stereo_bar spherical_mirror axial_infinite xslit pushbroom
-          pushbroom_perpendicular rig rig_divergent random_rays two_sphere_mirrors)
+          pushbroom_perpendicular rig rig_divergent random_rays two_sphere_mirrors glc_pinhole glc_orthographic
+          glc_pencil glc_twisted_orthographic glc_xslit glc_pushbroom glc_bilinear generic_grid_fisheye
+          generic_grid_axial generic_grid_noncentral)
     string(FIND "${last_output}" "${family}  [" pos)
     if(pos EQUAL -1)
       message(FATAL_ERROR "--list_families does not list ${family}")
