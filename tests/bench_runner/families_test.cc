@@ -57,6 +57,33 @@ TEST(Families, TrialsAreReproducibleAndSeedsDependOnEveryKey) {
   EXPECT_NE(MethodSeed(s, "opengv_ransac_17pt"), MethodSeed(s, "opengv_ransac_6pt"));
 }
 
+// The data_gen families (GLCs, generic grids) are reproducible bit for bit from the trial seed too.
+TEST(Families, WorldFamilyTrialsAreReproducible) {
+  for (Family family : {Family::kGlcXSlit, Family::kGlcPencil, Family::kGridNonCentral}) {
+    SCOPED_TRACE(FamilyName(family));
+    SceneParameters p;
+    p.num_correspondences = 30;
+    p.noise_px = 1.0;
+    p.outlier_ratio = 0.2;
+    Trial a, b, c;
+    std::string error;
+    ASSERT_TRUE(MakeTrial(family, p, 7, &a, &error)) << error;
+    ASSERT_TRUE(MakeTrial(family, p, 7, &b, &error)) << error;
+    ASSERT_TRUE(MakeTrial(family, p, 8, &c, &error)) << error;
+    ASSERT_EQ(a.problem.rays1.size(), 30u);
+    EXPECT_EQ(a.problem.camera_class, FamilyCameraClass(family));
+    for (size_t i = 0; i < a.problem.rays1.size(); ++i) {
+      EXPECT_EQ(a.problem.rays1[i].origin, b.problem.rays1[i].origin);
+      EXPECT_EQ(a.problem.rays2[i].direction, b.problem.rays2[i].direction);
+      EXPECT_EQ(a.points1[i], b.points1[i]);
+    }
+    EXPECT_EQ(a.is_outlier, b.is_outlier);
+    EXPECT_EQ(a.cam2_from_cam1.ToMatrix(), b.cam2_from_cam1.ToMatrix());
+    EXPECT_NE(a.cam2_from_cam1.ToMatrix(), c.cam2_from_cam1.ToMatrix());
+    EXPECT_DOUBLE_EQ(a.noise_rad, 1.0 / 800.0);
+  }
+}
+
 // The Problem's canonical frame puts every ray of the family in its class's reduced form (MATH.md §2, §6),
 // with noise too (the synthetic noise keeps rays in their class).
 TEST(Families, CanonicalFrameGivesTheReducedForm) {
