@@ -28,13 +28,13 @@
 #include "bench/runner/timed_call.h"
 
 DEFINE_string(preset, "quick",
-              "quick (4 trials, RANSAC capped at 100 iterations: about 1.7 min of CPU per core on 2 cores), full "
+              "quick (4 trials, RANSAC capped at 100 iterations: under 2 min of CPU per core on 2 cores), full "
               "(8 trials, wider sweeps, RANSAC cap 200, 1 s per call: about 10 min of CPU per core) or none (flags "
               "only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
 DEFINE_string(n, "30,100,300", "N values (correspondences) of the N sweep (preset)");
-DEFINE_string(noise_px, "0,0.5,1,2", "noise values (px at --focal_px, per axis) of the noise sweep (preset)");
+DEFINE_string(noise_px, "0,0.5,2", "noise values (px at --focal_px, per axis) of the noise sweep (preset)");
 DEFINE_string(outlier_ratio, "0,0.25,0.5", "outlier ratios of the outlier sweep (preset)");
 DEFINE_int32(base_n, 100, "N of the noise and outlier sweeps (preset)");
 DEFINE_double(base_noise_px, 0.5, "noise of the N and outlier sweeps (preset)");
@@ -110,7 +110,8 @@ struct Preset {
 
 bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (name == "quick") {
-    *preset = {"30,100,300", "0,0.5,1,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
+    // 17 families x 7 cells x 4 trials: 213 s of CPU (README.md), i.e. under 2 min on 2 cores.
+    *preset = {"30,100,300", "0,0.5,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
   } else if (name == "full") {
     // Every family on every axis, sized to finish in about 30-40 min on the shared 2-core machine (measured:
     // README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
