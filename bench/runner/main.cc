@@ -110,7 +110,7 @@ struct Preset {
 
 bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (name == "quick") {
-    // 17 families x 7 cells x 4 trials: 213 s of CPU (README.md), i.e. under 2 min on 2 cores.
+    // 17 families x 7 cells x 4 trials: 212 s of CPU (README.md), i.e. under 2 min on 2 cores.
     *preset = {"30,100,300", "0,0.5,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
   } else if (name == "full") {
     // Every family on every axis, sized to finish in about 30-40 min on the shared 2-core machine (measured:
