@@ -45,7 +45,8 @@ DEFINE_double(max_depth, kDefaults.max_depth, "Largest distance (m) of scene poi
 DEFINE_bool(planar, kDefaults.planar_scene,
             "All scene points on one plane at distance (min_depth + max_depth) / 2 (a calibration board).");
 DEFINE_bool(random_local_frames, kDefaults.random_local_frames,
-            "Write the rays in a random local frame (the same for both views) instead of the camera frame.");
+            "Write the rays in a random local frame (the same for both views) instead of the camera frame (the "
+            "model's own frame for glc_* and generic_grid_*).");
 DEFINE_int32(num_cameras, kDefaults.num_cameras,
              "Cameras of a rig or stereo bar (0 = the family's default; only for those families).");
 DEFINE_double(max_view_angle_deg, kDefaults.max_view_angle_deg,

@@ -23,8 +23,8 @@
 #include <Eigen/Core>
 
 #include "ncsfm/classify/camera_class.h"
-#include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/geometry/plucker_line.h"
+#include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
 

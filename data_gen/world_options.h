@@ -63,7 +63,9 @@ struct WorldOptions {
   // uniform direction for omnidirectional cameras.
   bool planar_scene = false;
   // Express the rays in a random local frame (the same for both views): canonical_from_local is a
-  // uniform rotation with a N(0, 1) translation.
+  // uniform rotation with a N(0, 1) translation. Otherwise they are in the camera frame, or for the
+  // families built on a camera model (GLC, generic grid) in the model's own frame
+  // (WorldCamera::DefaultCanonicalFromLocal).
   bool random_local_frames = false;
   // Family parameters: 0 = the family's default (data_gen/families.h). Cameras of a rig or stereo
   // bar; half-angle (degrees) of the field of view of each pinhole.
