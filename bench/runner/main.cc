@@ -29,7 +29,7 @@
 
 DEFINE_string(preset, "quick",
               "quick (4 trials, RANSAC capped at 100 iterations: under 2 min of CPU per core on 2 cores), full "
-              "(8 trials, wider sweeps, RANSAC cap 200, 1 s per call: about 10 min of CPU per core) or none (flags "
+              "(8 trials, wider sweeps, RANSAC cap 200, 1 s per call: about 11 min of CPU per core) or none (flags "
               "only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
@@ -113,8 +113,8 @@ bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
     // 17 families x 7 cells x 4 trials: 212 s of CPU (README.md), i.e. under 2 min on 2 cores.
     *preset = {"30,100,300", "0,0.5,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
   } else if (name == "full") {
-    // Every family on every axis, sized to finish in about 30-40 min on the shared 2-core machine (measured:
-    // README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
+    // Every family on every axis: 1336 s of CPU (about 11 min on 2 free cores; 47 min of wall time on the
+    // shared machine at a load of 10-12, README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
     // 2 s per call) was estimated at 8 or more hours of CPU with 17 families.
     *preset = {"20,50,100,300,1000", "0,0.5,1,2,4", "0,0.1,0.25,0.5", 100, 0.5, 0.0, 8, 1000.0, 200};
   } else if (name == "none") {
