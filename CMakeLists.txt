@@ -72,6 +72,14 @@ if(NCSFM_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(src/ncsfm)
+# apps/flag_check: the command-line check (bad flags exit 2, not gflags' 1) that ncsfm_calibrate and
+# ncsfm_datagen share. Not installed.
+if(TARGET gflags)
+  add_library(ncsfm_flag_check STATIC apps/flag_check.cc)
+  target_include_directories(ncsfm_flag_check PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_compile_options(ncsfm_flag_check PRIVATE -Wall -Wextra)
+  target_link_libraries(ncsfm_flag_check PUBLIC gflags)
+endif()
 add_subdirectory(data_gen)
 if(NCSFM_BUILD_APPS)
   add_subdirectory(apps)

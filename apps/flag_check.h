@@ -5,7 +5,7 @@
 // an invalid value, while the tools promise exit status 2 for usage errors. CheckCommandLine checks
 // every argument the way gflags would accept it (--name=value, --name value, -name, --bool, --nobool,
 // "--" ending the flags) and sets each value, so that afterwards gflags::ParseCommandLineFlags cannot
-// fail. (data_gen/ncsfm_datagen_main.cc has the same check.)
+// fail. Shared by ncsfm_calibrate and ncsfm_datagen (library target ncsfm_flag_check).
 
 #include <string>
 

@@ -8,10 +8,10 @@
 #include <glog/logging.h>
 
 #include "data_gen/model_camera.h"
+#include "data_gen/model_families.h"
 #include "data_gen/number_text.h"
 #include "data_gen/spherical_mirror.h"
 #include "ncsfm/camera/fisheye.h"
-#include "ncsfm/camera/generic_grid.h"
 #include "ncsfm/camera/pinhole.h"
 #include "ncsfm/camera/rig.h"
 #include "ncsfm/testing/synthetic_scene.h"
@@ -38,7 +38,7 @@ constexpr double kFisheyeFocalFraction = 0.5;    // fisheye focal length = 0.5 f
 constexpr double kFisheyeHalfSideRad = 1.7;      // image half-side = f * 1.7 rad: 97 deg along the axes
 constexpr double kFisheyeMaxK1 = 0.02;           // k1 in [0, 0.02], k2 in [0, 0.002]: theta_d monotone
 constexpr double kFisheyeMaxK2 = 0.002;
-constexpr int kGridSpacingPx = 16;               // generic grid: node spacing
+constexpr int kGridSpacingPx = 16;               // fisheye image side: a multiple of this, plus 1
 constexpr double kPinholeRigMaxK1 = 0.02;        // pinhole_rig: radial distortion k1 in [-0.02, 0.02]
 constexpr double kPinholeRigViewAngleDeg = 45.0; // half-angle along the image axes
 
@@ -227,7 +227,7 @@ std::unique_ptr<WorldCamera> ModelCamera(std::shared_ptr<const CameraModel> mode
                                          std::optional<Eigen::Vector3d> preferred_view_direction) {
   std::string error;
   std::unique_ptr<ModelWorldCamera> camera =
-      ModelWorldCamera::Create(std::move(model), preferred_view_direction, &error);
+      ModelWorldCamera::Create(std::move(model), {}, preferred_view_direction, &error);
   CHECK(camera != nullptr) << error;
   return camera;
 }
@@ -256,32 +256,6 @@ std::unique_ptr<WorldCamera> MakeFisheye(const WorldOptions& o, Random* rng) {
   return ModelCamera(CreateFisheye(DrawFisheye(o, rng)), Eigen::Vector3d::UnitZ());
 }
 
-// A per-pixel camera calibrated from a fisheye: its rays at a node every kGridSpacingPx pixels over the
-// whole image, declared central with the centre at the origin.
-std::unique_ptr<WorldCamera> MakeGenericGridFisheye(const WorldOptions& o, Random* rng) {
-  const FisheyeParams p = DrawFisheye(o, rng);
-  const std::unique_ptr<FisheyeModel> fisheye = CreateFisheye(p);
-  RayGrid grid;
-  grid.num_cols = (p.width - 1) / kGridSpacingPx + 1;
-  grid.num_rows = (p.height - 1) / kGridSpacingPx + 1;
-  grid.dx = grid.dy = kGridSpacingPx;
-  grid.rays.resize(static_cast<size_t>(grid.num_cols) * grid.num_rows);
-  for (int r = 0; r < grid.num_rows; ++r) {
-    for (int c = 0; c < grid.num_cols; ++c) {
-      const bool ok = fisheye->PixelToRay(Eigen::Vector2d(c * grid.dx, r * grid.dy),
-                                          &grid.rays[static_cast<size_t>(r) * grid.num_cols + c]);
-      CHECK(ok) << "fisheye node (" << r << ", " << c << ") has no ray";
-    }
-  }
-  CanonicalFrame central;
-  CHECK(CanonicalFrameCentralFinite(Eigen::Vector3d::Zero(), &central));
-  std::string error;
-  std::shared_ptr<const CameraModel> model =
-      GenericGridModel::Create(p.width, p.height, std::move(grid), central, GenericGridOptions(), &error);
-  CHECK(model != nullptr) << error;
-  return ModelCamera(std::move(model), Eigen::Vector3d::UnitZ());
-}
-
 // The rig family's layout as a camera/ rig of pinhole models with small radial distortion; each
 // image is square, its half-side subtending max_view_angle_deg at the focal length focal_px.
 std::unique_ptr<WorldCamera> MakePinholeRig(const WorldOptions& o, Random* rng) {
@@ -308,6 +282,16 @@ std::unique_ptr<WorldCamera> MakePinholeRig(const WorldOptions& o, Random* rng) 
       RigModel::Create(std::move(cameras), cams_from_rig, RigClassOptions(), &error);
   CHECK(rig != nullptr) << error;
   return ModelCamera(std::move(rig), axes_sum.normalized());
+}
+
+// ---- GLCs and generic grids (data_gen/model_families.h).
+template <GlcType kType>
+std::unique_ptr<WorldCamera> MakeGlc(const WorldOptions& /*o*/, Random* rng) {
+  return MakeGlcCamera(kType, rng);
+}
+template <GridCameraKind kKind>
+std::unique_ptr<WorldCamera> MakeGrid(const WorldOptions& /*o*/, Random* rng) {
+  return MakeGridCamera(kKind, rng);
 }
 
 std::vector<WorldFamily> BuildFamilies() {
@@ -381,10 +365,6 @@ std::vector<WorldFamily> BuildFamilies() {
        "Kannala-Brandt fisheye at the origin looking along +z (camera/fisheye.h): f = focal_px / 2, square image "
        "of half-side f * 1.7 rad, k1 in [0, 0.02], k2 in [0, 0.002]; camera file and pixel matches",
        false, false, true, NoDefaults, NoCheck, MakeFisheye},
-      {"generic_grid_fisheye", CameraClass::kCentralFinite,
-       "per-pixel camera (camera/generic_grid.h): the fisheye family's rays at a node every 16 px, interpolated, "
-       "declared central; camera file (+ .grid side file) and pixel matches",
-       false, false, true, NoDefaults, NoCheck, MakeGenericGridFisheye},
       {"pinhole_rig", CameraClass::kNonCentral,
        "the rig family's layout as a camera/ rig of num_cameras (default 4) distorted pinholes (f = focal_px, "
        "k1 in [-0.02, 0.02], square images of half-angle max_view_angle_deg, default 45); camera file and "
@@ -399,6 +379,42 @@ std::vector<WorldFamily> BuildFamilies() {
                 CheckViewAngle("pinhole_rig", o, 75.0, e);
        },
        MakePinholeRig},
+      {"glc_pinhole", CameraClass::kCentralFinite,
+       "General Linear Camera (Yu-McMillan), pinhole type: the 2PP map (s,t) = (I + mu I)(u,v) + c, centre at depth "
+       "-1/mu, mu in [0.7, 1.5]; 640x480 GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kPinhole>},
+      {"glc_orthographic", CameraClass::kCentralInfinite,
+       "GLC, orthographic type: parallel rays from an 18 x 13.5 m uv rectangle; GLC pixel model", false, false, true,
+       NoDefaults, NoCheck, MakeGlc<GlcType::kOrthographic>},
+      {"glc_pencil", CameraClass::kAxialFinite,
+       "GLC, pencil type: J a Jordan block, every ray meets one (double) line; GLC pixel model", false, false, true,
+       NoDefaults, NoCheck, MakeGlc<GlcType::kPencil>},
+      {"glc_twisted_orthographic", CameraClass::kAxialInfinite,
+       "GLC, twisted orthographic type: J nilpotent, directions in one plane, no finite line; GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kTwistedOrthographic>},
+      {"glc_xslit", CameraClass::kXSlitFiniteFinite,
+       "GLC, XSlit type: J with two real eigenvalues, two slits at depths -1/mu_k; GLC pixel model", false, false,
+       true, NoDefaults, NoCheck, MakeGlc<GlcType::kXSlit>},
+      {"glc_pushbroom", CameraClass::kXSlitFiniteInfinite,
+       "GLC, pushbroom type: J = diag(0, mu), one slit plus directions in one plane (oblique, |W| in [0.3, 0.8]); "
+       "GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kPushbroom>},
+      {"glc_bilinear", CameraClass::kNonCentral,
+       "GLC, bilinear type: J with complex eigenvalues, no real line meets all rays (non-central only nominally: "
+       "a linear congruence); GLC pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kBilinear>},
+      {"generic_grid_fisheye", CameraClass::kCentralFinite,
+       "generic per-pixel camera: a 40x40-node ray grid calibrated from a Kannala-Brandt fisheye (half-width 80-100 "
+       "deg), interpolated in its class; grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kFisheye>},
+      {"generic_grid_axial", CameraClass::kAxialFinite,
+       "generic per-pixel camera: ray grid of a fisheye whose entrance pupil moves along the axis by 0.05-0.15 m "
+       "theta^2 (non-single-viewpoint lens); grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kAxial>},
+      {"generic_grid_noncentral", CameraClass::kNonCentral,
+       "generic per-pixel camera: ray grid of a fisheye with an axial plus a tangential pupil shift (rays miss the "
+       "axis); grid pixel model",
+       false, false, true, NoDefaults, NoCheck, MakeGrid<GridCameraKind::kNonCentral>},
   };
 }
 

@@ -1,7 +1,6 @@
 #include "data_gen/model_camera.h"
 
 #include <limits>
-#include <string>
 #include <utility>
 
 #include "ncsfm/camera/rig.h"
@@ -11,8 +10,6 @@ namespace {
 
 using Shape = CameraParameter::Shape;
 
-// canonical_from_local = identity within this (rotation entries, translation in m).
-constexpr double kIdentityTol = 1e-12;
 // Distance along a ray of the point Project(ray) projects: any positive distance gives the pixel of
 // a central camera's ray; far enough that a generic grid's projection is well conditioned.
 constexpr double kProjectionDistance = 10.0;
@@ -36,46 +33,50 @@ bool SameLine(const Ray& a, const Ray& b) {
 }  // namespace
 
 std::unique_ptr<ModelWorldCamera> ModelWorldCamera::Create(std::shared_ptr<const CameraModel> model,
+                                                           std::vector<CameraParameter> parameters,
                                                            std::optional<Eigen::Vector3d> preferred_view_direction,
                                                            std::string* error) {
   if (model == nullptr) {
     *error = "no camera model";
     return nullptr;
   }
-  const Rigid3d c = model->canonical_frame().canonical_from_local;
-  if (!((c.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= kIdentityTol &&
-        c.translation.cwiseAbs().maxCoeff() <= kIdentityTol)) {
-    *error = "camera model " + model->model_name() + ": its local frame is not the canonical frame of its class (" +
-             CameraClassName(model->camera_class()) + ")";
-    return nullptr;
-  }
-  return std::unique_ptr<ModelWorldCamera>(new ModelWorldCamera(std::move(model), preferred_view_direction));
+  return std::unique_ptr<ModelWorldCamera>(
+      new ModelWorldCamera(std::move(model), std::move(parameters), preferred_view_direction));
 }
 
-ModelWorldCamera::ModelWorldCamera(std::shared_ptr<const CameraModel> model, std::optional<Eigen::Vector3d> preferred)
-    : model_(std::move(model)), preferred_view_direction_(preferred) {
+ModelWorldCamera::ModelWorldCamera(std::shared_ptr<const CameraModel> model, std::vector<CameraParameter> parameters,
+                                   std::optional<Eigen::Vector3d> preferred_view_direction)
+    : model_(std::move(model)),
+      parameters_(std::move(parameters)),
+      preferred_view_direction_(preferred_view_direction),
+      frame_(model_->canonical_frame()),
+      local_from_canonical_(frame_.canonical_from_local.Inverse()) {
+  // A zero translation computed as -R c comes out as -0.0; adding +0.0 makes it +0.0 (IEEE 754), so that
+  // the truth file writes 0.0 for the identity frame.
+  frame_.canonical_from_local.translation.array() += 0.0;
   if (const auto* rig = dynamic_cast<const RigModel*>(model_.get())) {
     for (int i = 0; i < rig->num_cameras(); ++i) rig_centres_.push_back(rig->cam_from_rig(i).Inverse().translation);
   }
 }
 
-int ModelWorldCamera::NearestRigCamera(const Eigen::Vector3d& origin) const {
+int ModelWorldCamera::NearestRigCamera(const Eigen::Vector3d& origin_local) const {
   int best = -1;
   double best_dist = std::numeric_limits<double>::infinity();
   for (int i = 0; i < static_cast<int>(rig_centres_.size()); ++i) {
-    const double d = (rig_centres_[i] - origin).squaredNorm();
+    const double d = (rig_centres_[i] - origin_local).squaredNorm();
     if (d < best_dist) best_dist = d, best = i;
   }
   return best;
 }
 
-bool ModelWorldCamera::PixelOf(const Eigen::Vector3d& point, int rig_camera, Eigen::Vector2d* pixel) const {
+bool ModelWorldCamera::PixelOf(const Eigen::Vector3d& point_local, int rig_camera, Eigen::Vector2d* pixel) const {
   if (rig_camera < 0) {
-    return model_->Project(point, pixel) == ProjectionStatus::kOk && model_->IsInImage(*pixel);
+    return model_->Project(point_local, pixel) == ProjectionStatus::kOk && model_->IsInImage(*pixel);
   }
   const auto& rig = static_cast<const RigModel&>(*model_);
   Eigen::Vector2d local;
-  if (rig.Project(rig_camera, point, &local) != ProjectionStatus::kOk || !rig.camera(rig_camera).IsInImage(local)) {
+  if (rig.Project(rig_camera, point_local, &local) != ProjectionStatus::kOk ||
+      !rig.camera(rig_camera).IsInImage(local)) {
     return false;
   }
   *pixel = rig.RigPixel(rig_camera, local);
@@ -84,34 +85,47 @@ bool ModelWorldCamera::PixelOf(const Eigen::Vector3d& point, int rig_camera, Eig
 
 bool ModelWorldCamera::RayThrough(const Eigen::Vector3d& point, const Ray* reuse, Random* rng, Ray* ray) const {
   if (!point.allFinite()) return false;
+  const Eigen::Vector3d p = local_from_canonical_ * point;
   Eigen::Vector2d pixel;
   if (rig_centres_.empty()) {
-    if (!PixelOf(point, -1, &pixel)) return false;
+    if (!PixelOf(p, -1, &pixel)) return false;
   } else if (reuse != nullptr) {
-    if (!PixelOf(point, NearestRigCamera(reuse->origin), &pixel)) return false;
+    if (!PixelOf(p, NearestRigCamera(local_from_canonical_ * reuse->origin), &pixel)) return false;
   } else {
     std::vector<Eigen::Vector2d> seeing;
     for (int i = 0; i < static_cast<int>(rig_centres_.size()); ++i) {
-      if (PixelOf(point, i, &pixel)) seeing.push_back(pixel);
+      if (PixelOf(p, i, &pixel)) seeing.push_back(pixel);
     }
     if (seeing.empty()) return false;
     pixel = seeing.size() == 1 ? seeing[0] : seeing[rng->UniformInt(seeing.size())];
   }
-  Ray r;
-  if (!model_->PixelToRay(pixel, &r)) return false;
-  const Eigen::Vector3d to_point = point - r.origin;
-  if (!(to_point.norm() >= kWorldMinClearance) || !(to_point.dot(r.direction) > 0.0)) return false;
-  *ray = r;
-  return true;
+  Ray local;
+  if (!model_->PixelToRay(pixel, &local)) return false;
+  const Eigen::Vector3d v = p - local.origin;
+  const Eigen::Vector3d d = local.direction.normalized();
+  const double along = v.dot(d);
+  if (!(along >= kWorldMinClearance)) return false;
+  if (!((v - along * d).norm() <= kModelRayThroughTolerance * v.norm())) return false;
+  *ray = local.Transformed(frame_.canonical_from_local);
+  return ray->origin.allFinite() && ray->direction.allFinite();
+}
+
+std::optional<Eigen::Vector3d> ModelWorldCamera::PreferredViewDirection() const {
+  if (preferred_view_direction_) return preferred_view_direction_;
+  Ray centre;
+  const Eigen::Vector2d pixel(0.5 * (model_->width() - 1), 0.5 * (model_->height() - 1));
+  if (!model_->PixelToRay(pixel, &centre)) return std::nullopt;
+  return Eigen::Vector3d(frame_.canonical_from_local.rotation * centre.direction.normalized());
 }
 
 bool ModelWorldCamera::Project(const Ray& ray, Eigen::Vector2d* pixel) const {
   if (!ray.origin.allFinite() || !ray.direction.allFinite() || !(ray.direction.norm() > 0.0)) return false;
-  const Eigen::Vector3d point = ray.origin + kProjectionDistance * ray.direction.normalized();
+  const Ray local = ray.Transformed(local_from_canonical_);
+  const Eigen::Vector3d point = local.origin + kProjectionDistance * local.direction.normalized();
   Eigen::Vector2d p;
-  if (!PixelOf(point, rig_centres_.empty() ? -1 : NearestRigCamera(ray.origin), &p)) return false;
+  if (!PixelOf(point, rig_centres_.empty() ? -1 : NearestRigCamera(local.origin), &p)) return false;
   Ray back;
-  if (!model_->PixelToRay(p, &back) || !SameLine(ray, back)) return false;
+  if (!model_->PixelToRay(p, &back) || !SameLine(local, back)) return false;
   *pixel = p;
   return true;
 }
@@ -121,11 +135,17 @@ std::vector<CameraParameter> ModelWorldCamera::Parameters() const {
   const std::vector<std::string> names = model_->ParamNames();
   const std::vector<double> values = model_->Params();
   for (size_t i = 0; i < names.size() && i < values.size(); ++i) params.push_back(Scalar(names[i], values[i]));
+  params.insert(params.end(), parameters_.begin(), parameters_.end());
   if (!rig_centres_.empty()) {
     Eigen::MatrixXd centres(static_cast<int>(rig_centres_.size()), 3);
-    for (int i = 0; i < centres.rows(); ++i) centres.row(i) = rig_centres_[i].transpose();
+    for (int i = 0; i < centres.rows(); ++i) {
+      centres.row(i) = (frame_.canonical_from_local * rig_centres_[i]).transpose();
+    }
     params.push_back({"centres", centres, Shape::kRows});
   }
+  params.push_back({"model_canonical_from_local_rotation", frame_.canonical_from_local.rotation, Shape::kRows});
+  params.push_back({"model_canonical_from_local_translation",
+                    Eigen::MatrixXd(frame_.canonical_from_local.translation.transpose()), Shape::kList});
   return params;
 }
 

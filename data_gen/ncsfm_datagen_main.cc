@@ -8,6 +8,7 @@
 
 #include <gflags/gflags.h>
 
+#include "apps/flag_check.h"
 #include "data_gen/families.h"
 #include "data_gen/number_text.h"
 #include "data_gen/synthetic_world.h"
@@ -45,7 +46,8 @@ DEFINE_double(max_depth, kDefaults.max_depth, "Largest distance (m) of scene poi
 DEFINE_bool(planar, kDefaults.planar_scene,
             "All scene points on one plane at distance (min_depth + max_depth) / 2 (a calibration board).");
 DEFINE_bool(random_local_frames, kDefaults.random_local_frames,
-            "Write the rays in a random local frame (the same for both views) instead of the camera frame.");
+            "Write the rays in a random local frame (the same for both views) instead of the camera frame (the "
+            "model's own frame for glc_* and generic_grid_*).");
 DEFINE_int32(num_cameras, kDefaults.num_cameras,
              "Cameras of a rig or stereo bar (0 = the family's default; only for those families).");
 DEFINE_double(max_view_angle_deg, kDefaults.max_view_angle_deg,
@@ -55,8 +57,13 @@ DEFINE_uint64(seed, kDefaults.seed, "Random seed: the same flags and seed give t
 DEFINE_string(out, "", "Output prefix (required): writes PREFIX.rays and PREFIX.truth.json.");
 DEFINE_bool(matches, false,
             "Also write PREFIX.matches, the pixels of the rays (families with a pixel model: pinhole, fisheye, "
-            "generic_grid_fisheye, pinhole_rig; not with --random_local_frames), and for the camera-model families "
-            "PREFIX.camera.json, the camera file (generic_grid_fisheye: also PREFIX.camera.grid).");
+            "pinhole_rig, glc_*, generic_grid_*; not with --random_local_frames), and for the families built on a "
+            "camera model (all of those but pinhole) PREFIX.camera.json, the camera file (generic_grid_*: also "
+            "PREFIX.camera.grid).");
+DEFINE_bool(camera_file, false,
+            "Also write PREFIX.camera.json, the camera file of the model the rays come from (fisheye, pinhole_rig, "
+            "glc_*, generic_grid_*: with PREFIX.matches it reproduces the rays; --matches writes it too; not with "
+            "--random_local_frames).");
 DEFINE_bool(verify_class, kDefaults.verify_class,
             "Check that ClassifyRays assigns the generated rays the family's class (exit 1 if not).");
 
@@ -75,65 +82,13 @@ const char kUsage[] =
     "Outputs: PREFIX.rays (ray correspondences, shared/RAYFILE.md, with '# camera:', '# source:' and\n"
     "'# units: m' metadata), PREFIX.truth.json (the ground truth in the calibration tool's result format:\n"
     "camera class, cam2_from_cam1 with X2 = R X1 + t, inliers, the RMS angular noise, unobservable pose\n"
-    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches (+ PREFIX.camera.json) with --matches.\n"
+    "components, x-slit W/Y, and a 'generator' object), PREFIX.matches (+ PREFIX.camera.json for camera\n"
+    "models) with --matches, PREFIX.camera.json with --camera_file.\n"
     "Exit codes: 0 ok, 2 bad flags or usage, 1 the scene cannot be generated or written.";
 
 int Usage(const std::string& message) {
   std::cerr << "ncsfm_datagen: " << message << "\n(see --help)\n";
   return kExitUsage;
-}
-
-bool IsHelpFlag(const std::string& name) { return name == "help" || name == "helpshort" || name == "helpfull"; }
-
-// Checks every argument the way gflags' parser would accept it, so that mistakes exit with
-// kExitUsage (gflags itself exits with 1). Values are validated by setting them.
-bool CheckArguments(int argc, char** argv, bool* help, std::string* error) {
-  *help = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--") {
-      if (i + 1 < argc) {
-        *error = std::string("unexpected argument '") + argv[i + 1] + "'";
-        return false;
-      }
-      break;
-    }
-    if (arg.size() < 2 || arg[0] != '-') {
-      *error = "unexpected argument '" + arg + "' (flags are written --name=value)";
-      return false;
-    }
-    const std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
-    const std::string::size_type eq = body.find('=');
-    const std::string name = body.substr(0, eq);
-    const bool has_value = eq != std::string::npos;
-    std::string value = has_value ? body.substr(eq + 1) : std::string();
-    if (IsHelpFlag(name)) {
-      *help = true;
-      continue;
-    }
-    gflags::CommandLineFlagInfo info;
-    if (!gflags::GetCommandLineFlagInfo(name.c_str(), &info)) {
-      if (!has_value && name.compare(0, 2, "no") == 0 &&
-          gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) && info.type == "bool") {
-        continue;
-      }
-      *error = "unknown flag --" + name;
-      return false;
-    }
-    if (info.type == "bool" && !has_value) continue;
-    if (!has_value) {
-      if (i + 1 >= argc) {
-        *error = "flag --" + name + " needs a value";
-        return false;
-      }
-      value = argv[++i];
-    }
-    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
-      *error = "invalid value '" + value + "' for --" + name + " (" + info.type + ")";
-      return false;
-    }
-  }
-  return true;
 }
 
 bool IsDefault(const char* flag) {
@@ -153,7 +108,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(kUsage);
   bool help = false;
   std::string error;
-  if (!CheckArguments(argc, argv, &help, &error)) return Usage(error);
+  if (!ncsfm::internal::CheckCommandLine(argc, argv, &help, &error)) return Usage(error);
   if (help) {
     gflags::ShowUsageWithFlagsRestrict(argv[0], "data_gen/ncsfm_datagen_main");
     return kExitOk;
@@ -202,12 +157,19 @@ int main(int argc, char** argv) {
     if (!family->has_pixel_model) return Usage("--matches: family " + options.family + " has no pixel model");
     if (options.random_local_frames) return Usage("--matches cannot be combined with --random_local_frames");
   }
+  if (FLAGS_camera_file && options.random_local_frames) {
+    return Usage("--camera_file cannot be combined with --random_local_frames");
+  }
 
   ncsfm::SyntheticWorld world;
   const ncsfm::Status status = ncsfm::GenerateWorld(options, &world);
   if (!status.ok()) {
     std::cerr << "ncsfm_datagen: cannot generate the scene: " << status.ToString() << "\n";
     return status.code() == ncsfm::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
+  }
+  if (FLAGS_camera_file && world.camera->camera_model() == nullptr) {
+    return Usage("--camera_file: family " + options.family +
+                 " is not built on a camera model (fisheye, pinhole_rig, glc_*, generic_grid_*)");
   }
   ncsfm::WorldFilePaths paths;
   if (!ncsfm::WriteWorldFiles(world, FLAGS_out, FLAGS_matches, &paths, &error)) {
@@ -219,6 +181,12 @@ int main(int argc, char** argv) {
             << ncsfm::CameraClassName(world.camera_class) << ", RMS noise "
             << ncsfm::internal::ShortestDouble(world.rms_angular_noise_rad * 180.0 / M_PI) << " deg), " << paths.truth;
   if (!paths.matches.empty()) std::cout << ", " << paths.matches;
+  if (FLAGS_camera_file && paths.camera.empty() &&
+      !ncsfm::WriteWorldCameraFile(world, FLAGS_out, &paths.camera, &error)) {
+    std::cout << "\n";
+    std::cerr << "ncsfm_datagen: --camera_file: " << error << "\n";
+    return kExitFailure;
+  }
   if (!paths.camera.empty()) std::cout << ", " << paths.camera;
   std::cout << "\n";
   return kExitOk;

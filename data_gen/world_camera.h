@@ -24,12 +24,13 @@
 
 #include "ncsfm/classify/camera_class.h"
 #include "ncsfm/geometry/plucker_line.h"
+#include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {
 
-class CameraModel;
+class CameraModel;  // ncsfm/camera/camera_model.h
 
 // Smallest distance (m) between a scene point and the origin of its ray, or a centre or slit.
 inline constexpr double kWorldMinClearance = 0.3;
@@ -66,9 +67,6 @@ class WorldCamera {
   // The default camera has none.
   virtual bool HasPixelModel() const { return false; }
   virtual bool Project(const Ray& /*ray*/, Eigen::Vector2d* /*pixel*/) const { return false; }
-  // The camera/ model whose pixels Project gives (camera frame = the model's local frame), for a
-  // camera file (camera/camera_file.h); nullptr if the pixel model is not one (or there is none).
-  virtual const CameraModel* camera_model() const { return nullptr; }
 
   // x-slit parameters W, Y in the conventions of classify/canonical_frame.h (0 for other classes):
   // two finite slits: W = YZ/X (its sign is intrinsic), Y > 0; finite + infinite slit: W <= 0
@@ -78,6 +76,15 @@ class WorldCamera {
 
   // The camera's geometry for the ground-truth file, in the camera frame.
   virtual std::vector<CameraParameter> Parameters() const = 0;
+
+  // canonical_from_local of the frame the rays are written in when WorldOptions::random_local_frames is
+  // off: the identity (the camera frame itself) unless the camera is a camera model with a frame of its
+  // own (data_gen/model_camera.h), whose rays, pixels and camera file are then in that frame.
+  virtual Rigid3d DefaultCanonicalFromLocal() const { return Rigid3d::Identity(); }
+  // The camera/ model the rays and the pixels of Project come from, for camera files
+  // (camera/camera_file.h); nullptr if there is none. Its local frame is the frame of
+  // DefaultCanonicalFromLocal.
+  virtual const CameraModel* camera_model() const { return nullptr; }
 };
 
 // A set of pinholes, each with a centre, an orientation and a circular field of view: one pinhole

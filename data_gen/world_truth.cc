@@ -227,9 +227,11 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
   matches->clear();
   matches->pixels1 = world.pixels1;
   matches->pixels2 = world.pixels2;
-  if (const CameraModel* model = world.camera->camera_model()) {
-    matches->metadata = {{"pixel_model", model->model_name() + ": the camera file written with it (PREFIX" +
-                                             kCameraFileSuffix + ")"}};
+  if (const CameraModel* model = world.camera != nullptr ? world.camera->camera_model() : nullptr) {
+    matches->metadata = {{"pixel_model", "camera model " + model->model_name() + " (the camera file PREFIX" +
+                                             kCameraFileSuffix + "); its ray of a pixel is the written ray, in "
+                                             "the model's frame"},
+                         {"image_size_px", std::to_string(model->width()) + " " + std::to_string(model->height())}};
   } else {
     matches->metadata = {{"pixel_model", "pinhole: x = f X/Z, y = f Y/Z in the camera frame (the rays' frame)"},
                          {"focal_px", ShortestDouble(world.options.focal_px)},
@@ -237,6 +239,23 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
   }
   matches->metadata.push_back({"family", world.options.family});
   matches->metadata.push_back({"source", WorldCommandLine(world.options)});
+  return true;
+}
+
+bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix, std::string* path,
+                          std::string* error) {
+  const CameraModel* model = world.camera != nullptr ? world.camera->camera_model() : nullptr;
+  if (model == nullptr) {
+    *error = "family " + world.options.family + ": no camera model, so no camera file";
+    return false;
+  }
+  if (world.options.random_local_frames) {
+    *error = "family " + world.options.family + ": the rays are in a random local frame, not the camera model's";
+    return false;
+  }
+  const std::string camera_path = Join(prefix, kCameraFileSuffix);
+  if (!WriteCameraFile(camera_path, *model, error)) return false;
+  *path = camera_path;
   return true;
 }
 
@@ -260,10 +279,9 @@ bool WriteWorldFiles(const SyntheticWorld& world, const std::string& prefix, boo
     const std::string matches_path = Join(prefix, ".matches");
     if (!WriteMatchFile(matches_path, matches, error)) return false;
     paths->matches = matches_path;
-    if (const CameraModel* model = world.camera->camera_model()) {
-      const std::string camera_path = Join(prefix, kCameraFileSuffix);
-      if (!WriteCameraFile(camera_path, *model, error)) return false;
-      paths->camera = camera_path;
+    if (world.camera->camera_model() != nullptr &&
+        !WriteWorldCameraFile(world, prefix, &paths->camera, error)) {
+      return false;
     }
   }
   return true;

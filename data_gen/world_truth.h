@@ -8,9 +8,10 @@
 //   PREFIX.truth.json  the ground truth, shaped like the calibration tool's result (io/result_json.h)
 //                      so that result and truth compare key by key, plus a "generator" object;
 //   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h);
-//   PREFIX.camera.json (with the matches, families whose pixel model is a camera/ model) the camera
-//                      file (camera/camera_file.h; a generic grid adds PREFIX.camera.grid). The model's
-//                      ray of the pixels in row i is row i of PREFIX.rays (both views: the same camera).
+//   PREFIX.camera.json (families built on a camera/ model: with the matches, or alone with
+//                      WriteWorldCameraFile) the camera file (camera/camera_file.h; a generic grid adds
+//                      PREFIX.camera.grid). The model's ray of the pixels in row i is row i of PREFIX.rays
+//                      (both views: the same camera).
 // The bytes depend only on the world (hence on the WorldOptions), not on the prefix or the time.
 
 #include <string>
@@ -55,6 +56,15 @@ RayCorrespondences WorldRayCorrespondences(const SyntheticWorld& world);
 // world has no pixels.
 bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches);
 
+// Writes PREFIX.camera.json (PREFIX + kCameraFileSuffix), the camera file (camera/camera_file.h) of a
+// family built on a camera model (data_gen/model_camera.h: fisheye, rig, GLC, generic grid; a grid also
+// writes its ray-grid side file PREFIX.camera.grid). With the pixel matches it reproduces the rays: the
+// model's ray of pixels1[i] is rays1[i] (to round-off). Fails (false, *error) for families without a
+// camera model and for random_local_frames (the rays are then not in the model's frame). *path is the
+// JSON file written. WriteWorldFiles calls it with the matches.
+bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix, std::string* path,
+                          std::string* error);
+
 struct WorldFilePaths {
   std::string rays;     // PREFIX.rays
   std::string truth;    // PREFIX.truth.json
@@ -62,7 +72,8 @@ struct WorldFilePaths {
   std::string camera;   // PREFIX.camera.json, empty if not written
 };
 
-// Writes the files (each atomically, util/atomic_file.h). write_matches needs a world with pixels.
+// Writes the files (each atomically, util/atomic_file.h). write_matches needs a world with pixels;
+// for a world whose camera is a camera model it also writes the camera file (WriteWorldCameraFile).
 // On failure returns false with *error naming the file; files written before the failure remain.
 bool WriteWorldFiles(const SyntheticWorld& world, const std::string& prefix, bool write_matches,
                      WorldFilePaths* paths, std::string* error);

@@ -28,12 +28,13 @@
 #include "bench/runner/timed_call.h"
 
 DEFINE_string(preset, "quick",
-              "quick (4 trials, RANSAC capped at 100 iterations: about 1 min of CPU per core on 2 cores), full "
-              "(50 trials, wide sweeps, OpenGV's default cap of 1000 iterations: hours) or none (flags only)");
+              "quick (4 trials, RANSAC capped at 100 iterations: under 2 min of CPU per core on 2 cores), full "
+              "(8 trials, wider sweeps, RANSAC cap 200, 1 s per call: about 11 min of CPU per core) or none (flags "
+              "only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
 DEFINE_string(n, "30,100,300", "N values (correspondences) of the N sweep (preset)");
-DEFINE_string(noise_px, "0,0.5,1,2", "noise values (px at --focal_px, per axis) of the noise sweep (preset)");
+DEFINE_string(noise_px, "0,0.5,2", "noise values (px at --focal_px, per axis) of the noise sweep (preset)");
 DEFINE_string(outlier_ratio, "0,0.25,0.5", "outlier ratios of the outlier sweep (preset)");
 DEFINE_int32(base_n, 100, "N of the noise and outlier sweeps (preset)");
 DEFINE_double(base_noise_px, 0.5, "noise of the N and outlier sweeps (preset)");
@@ -109,10 +110,13 @@ struct Preset {
 
 bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (name == "quick") {
-    *preset = {"30,100,300", "0,0.5,1,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
+    // 17 families x 7 cells x 4 trials: 212 s of CPU (README.md), i.e. under 2 min on 2 cores.
+    *preset = {"30,100,300", "0,0.5,2", "0,0.25,0.5", 100, 0.5, 0.0, 4, 500.0, 100};
   } else if (name == "full") {
-    *preset = {"20,30,50,100,200,500,1000", "0,0.25,0.5,1,2,4", "0,0.1,0.2,0.3,0.4,0.5", 100, 0.5, 0.0, 50,
-               2000.0, 1000};
+    // Every family on every axis: 1336 s of CPU (about 11 min on 2 free cores; 47 min of wall time on the
+    // shared machine at a load of 10-12, README.md). The first full grid (N 20..1000 x 7, noise x 6, outliers x 6, 50 trials, RANSAC cap 1000,
+    // 2 s per call) was estimated at 8 or more hours of CPU with 17 families.
+    *preset = {"20,50,100,300,1000", "0,0.5,1,2,4", "0,0.1,0.25,0.5", 100, 0.5, 0.0, 8, 1000.0, 200};
   } else if (name == "none") {
     *preset = {FLAGS_n, FLAGS_noise_px, FLAGS_outlier_ratio, FLAGS_base_n, FLAGS_base_noise_px,
                FLAGS_base_outlier_ratio, FLAGS_trials, FLAGS_time_limit_ms, FLAGS_ransac_max_iterations};

@@ -60,7 +60,7 @@ void ExpectSameRay(const Ray& a, const Ray& b) {
 
 TEST(ModelWorldCamera, RaysAreTheModelsRaysOfThePixels) {
   std::string error;
-  const auto camera = ModelWorldCamera::Create(Fisheye(), Eigen::Vector3d::UnitZ(), &error);
+  const auto camera = ModelWorldCamera::Create(Fisheye(), {}, Eigen::Vector3d::UnitZ(), &error);
   ASSERT_NE(camera, nullptr) << error;
   EXPECT_EQ(camera->camera_class(), CameraClass::kCentralFinite);
   EXPECT_TRUE(camera->HasPixelModel());
@@ -94,7 +94,7 @@ TEST(ModelWorldCamera, RigChoosesAmongTheCamerasThatSeeAndReusesTheSameCamera) {
   const std::vector<Eigen::Vector3d> centres = {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(-0.3, 0.1, 0),
                                                 Eigen::Vector3d(0, -0.2, 0.1)};
   std::string error;
-  const auto camera = ModelWorldCamera::Create(Rig(centres), std::nullopt, &error);
+  const auto camera = ModelWorldCamera::Create(Rig(centres), {}, std::nullopt, &error);
   ASSERT_NE(camera, nullptr) << error;
   EXPECT_EQ(camera->camera_class(), CameraClass::kNonCentral);
   Random rng(5);
@@ -125,14 +125,45 @@ TEST(ModelWorldCamera, RigChoosesAmongTheCamerasThatSeeAndReusesTheSameCamera) {
   EXPECT_FALSE(camera->Project(Ray(centres[0], Eigen::Vector3d(0, 0, -1)), &pixel));
 }
 
-TEST(ModelWorldCamera, RefusesAModelWhoseFrameIsNotItsCanonicalFrame) {
+// A model whose local frame is not its canonical frame (here an axial rig whose axis is the x axis)
+// works in the canonical frame: the rays are the model's rays moved by canonical_from_local, the
+// default local frame of the world is the model's, and Project inverts RayThrough.
+TEST(ModelWorldCamera, AModelInItsOwnFrameIsSeenInItsCanonicalFrame) {
+  const std::vector<Eigen::Vector3d> centres = {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(-0.3, 0, 0)};
+  const std::shared_ptr<const CameraModel> model = Rig(centres);
   std::string error;
-  // Two centres: an axial rig whose axis is not the z axis.
-  EXPECT_EQ(ModelWorldCamera::Create(Rig({Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(-0.3, 0, 0)}), std::nullopt,
-                                     &error),
-            nullptr);
-  EXPECT_NE(error.find("not the canonical frame of its class (axial-finite)"), std::string::npos) << error;
-  EXPECT_EQ(ModelWorldCamera::Create(nullptr, std::nullopt, &error), nullptr);
+  const auto camera = ModelWorldCamera::Create(model, {}, std::nullopt, &error);
+  ASSERT_NE(camera, nullptr) << error;
+  EXPECT_EQ(camera->camera_class(), CameraClass::kAxialFinite);
+  const Rigid3d c = camera->DefaultCanonicalFromLocal();
+  EXPECT_GT((c.rotation - Eigen::Matrix3d::Identity()).norm(), 0.1);  // the axis is moved to z
+  const Rigid3d local_from_canonical = c.Inverse();
+  Random rng(7);
+  int seen = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector3d point_local(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(4, 8));
+    Ray ray;
+    if (!camera->RayThrough(c * point_local, nullptr, &rng, &ray)) continue;
+    ++seen;
+    // Canonical axial frame: every ray starts on the z axis.
+    EXPECT_LT(ray.origin.head<2>().norm(), kRayTol) << ray.origin.transpose();
+    const Ray local = ray.Transformed(local_from_canonical);
+    const bool at_a_centre =
+        (local.origin - centres[0]).norm() < kRayTol || (local.origin - centres[1]).norm() < kRayTol;
+    EXPECT_TRUE(at_a_centre) << local.origin.transpose();
+    EXPECT_LT(local.direction.normalized().cross(point_local - local.origin).norm(), kRayTol * point_local.norm());
+    Ray noisy;
+    ASSERT_TRUE(camera->RayThrough(c * (point_local + Eigen::Vector3d(0.01, 0.01, 0.0)), &ray, &rng, &noisy));
+    EXPECT_LT((noisy.origin - ray.origin).norm(), kRayTol);  // the same rig camera
+    Eigen::Vector2d pixel;
+    ASSERT_TRUE(camera->Project(ray, &pixel));
+    Ray back;
+    ASSERT_TRUE(model->PixelToRay(pixel, &back));
+    ExpectSameRay(back, local);
+  }
+  EXPECT_GT(seen, kTrials / 2);
+  EXPECT_EQ(ModelWorldCamera::Create(nullptr, {}, std::nullopt, &error), nullptr);
+  EXPECT_EQ(error, "no camera model");
 }
 
 }  // namespace
