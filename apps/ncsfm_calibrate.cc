@@ -5,7 +5,8 @@
 // Reads FILE (format 1, shared/RAYFILE.md), detects the camera class (or takes --camera_class),
 // estimates the relative pose robustly (LO-MSAC over the class's linear solver, then least squares on
 // the inliers), refines it on the inliers (gold standard: pose + points, angular errors from each ray's
-// origin, with its covariance), re-decides the inliers under the refined pose, and writes RESULT.json
+// origin, with its covariance; correspondences the others contradict are set aside by the deletion test),
+// re-decides the inliers under the refined pose and refines again until they settle, and writes RESULT.json
 // atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
 //
 // Exit codes: 0 success; 1 the data were read but no pose could be estimated (degenerate, too few
@@ -26,6 +27,7 @@
 #include "ncsfm/io/result_json.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/refine/refine_relative_pose.h"
+#include "ncsfm/twoview/estimate_relative_pose_refined.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 
 DEFINE_string(rays, "", "Ray-correspondence file (format 1, see RAYFILE.md). Required.");
@@ -100,6 +102,13 @@ ncsfm::Status Estimate(const ncsfm::RayCorrespondences& data, std::optional<ncsf
   if (!s.ok()) return s;
   report->inlier_mask.assign(data.rays1.size(), 1);
   report->num_inliers = static_cast<int>(data.rays1.size());
+  // RANSAC's residual (orthographic cameras observe no depth: there the unsigned angular gap).
+  const ncsfm::Rigid3d& pose = report->two_view.best()->cam2_from_cam1;
+  for (size_t i = 0; i < data.rays1.size(); ++i) {
+    report->angular_errors_rad.push_back(report->two_view.camera_class == ncsfm::CameraClass::kCentralInfinite
+                                             ? ncsfm::UnsignedAngularGap(pose, data.rays1[i], data.rays2[i])
+                                             : ncsfm::AngularError(pose, data.rays1[i], data.rays2[i]));
+  }
   return s;
 }
 
@@ -177,49 +186,36 @@ int main(int argc, char** argv) {
   const ncsfm::RelativePoseCandidate& best = *tv.best();
   ncsfm::Rigid3d pose = best.cam2_from_cam1;
 
-  // Angular error of every correspondence under a pose (orthographic cameras observe no depth: there
-  // the unsigned angular gap between the rays, as in RANSAC).
-  auto errors_under = [&](const ncsfm::Rigid3d& p) {
-    std::vector<double> e(data.rays1.size());
-    for (size_t i = 0; i < e.size(); ++i) {
-      e[i] = tv.camera_class == ncsfm::CameraClass::kCentralInfinite
-                 ? ncsfm::UnsignedAngularGap(p, data.rays1[i], data.rays2[i])
-                 : ncsfm::AngularError(p, data.rays1[i], data.rays2[i]);
-    }
-    return e;
-  };
   std::vector<char> inlier_mask = report.inlier_mask;
-  std::vector<double> errors_rad = errors_under(pose);
+  std::vector<double> errors_rad = report.angular_errors_rad;
   double refine_ms = 0.0;
   std::string refine_message = "not refined";
   std::optional<Eigen::Matrix<double, 6, 6>> covariance;
   unsigned unobservable = best.unobservable;
   if (FLAGS_refine) {
     const auto refine_start = std::chrono::steady_clock::now();
-    std::vector<ncsfm::Ray> in1, in2;
-    for (size_t i = 0; i < inlier_mask.size(); ++i) {
-      if (!inlier_mask[i]) continue;
-      in1.push_back(data.rays1[i]);
-      in2.push_back(data.rays2[i]);
-    }
-    ncsfm::RefineOptions refine_options;
-    // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
-    refine_options.loss = ncsfm::RobustLossType::kHuber;
-    refine_options.loss_scale_rad = FLAGS_threshold_deg / kRadToDeg / 3.0;
-    ncsfm::RefineResult refined;
-    const ncsfm::Status rs =
-        ncsfm::RefineRelativePose(refine_options, in1, in2, tv.camera_class, pose, &refined);
-    if (rs.ok()) {
+    // Gold standard on the inliers, with the deletion test (a mismatch that fits the pose but alone fixes a
+    // weakly observed direction is set aside), the inliers re-decided under the refined pose and refined again.
+    ncsfm::InlierRefinementOptions refine_options;
+    refine_options.max_error = FLAGS_threshold_deg / kRadToDeg;
+    ncsfm::InlierRefinementReport refined;
+    ncsfm::RefineRelativePoseOnInliers(refine_options, data.rays1, data.rays2, tv.camera_class, pose, inlier_mask,
+                                       &refined);
+    if (refined.refined) {
       pose = refined.cam2_from_cam1;
-      unobservable |= refined.unobservable;
-      if (refined.has_covariance) covariance = refined.covariance.covariance;
-      refine_message = "refined (" + refined.termination_type + ", " + std::to_string(refined.num_iterations) +
-                       " iterations)";
-      // Inliers re-decided under the refined pose.
-      errors_rad = errors_under(pose);
-      for (size_t i = 0; i < inlier_mask.size(); ++i) inlier_mask[i] = errors_rad[i] < FLAGS_threshold_deg / kRadToDeg;
-    } else {
-      refine_message = "refinement failed, linear estimate kept: " + rs.message();
+      unobservable |= refined.refinement.unobservable;
+      if (refined.refinement.has_covariance) covariance = refined.refinement.covariance.covariance;
+      inlier_mask = refined.inlier_mask;
+      errors_rad = refined.angular_errors_rad;
+      refine_message = "refined (" + refined.refinement.termination_type + ", " +
+                       std::to_string(refined.refinement.num_iterations) + " iterations, " +
+                       std::to_string(refined.num_refinement_rounds) + " rounds, " +
+                       std::to_string(refined.rejected.size()) + " set aside by the deletion test)";
+    }
+    if (!refined.refine_status.ok()) {
+      refine_message = (refined.refined ? refine_message + "; a later refinement failed: "
+                                        : std::string("refinement failed, linear estimate kept: ")) +
+                       refined.refine_status.message();
       LOG(WARNING) << refine_message;
     }
     refine_ms = MillisecondsSince(refine_start);

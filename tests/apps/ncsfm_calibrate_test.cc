@@ -104,12 +104,13 @@ TEST_P(CalibrateEndToEnd, MatchesTheGroundTruth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, CalibrateEndToEnd,
-                         // Not yet: spherical_mirror (nearly central). Seed 7, 20% outliers: rotation fine, but
-                         // the refined t is 0.164 off in x where the reported sigma is 0.022 (7 sigma): the
-                         // covariance or the estimate is wrong there; open in issue 5.
+                         // spherical_mirror (nearly central), seed 7, 20% outliers: a mismatch that triangulates
+                         // at 1.2 m (the scene is at 4-9 m) fits the pose within 0.008 deg and carries 90% of the
+                         // information on the scale; the deletion test of the refinement sets it aside.
                          ::testing::Values(Case{"rig", 0.3}, Case{"stereo_bar", 0.3},
                                            Case{"pinhole", 0.5}, Case{"orthographic", 0.5}, Case{"xslit", 0.3},
-                                           Case{"pushbroom", 0.3}, Case{"axial_infinite", 0.3}),
+                                           Case{"pushbroom", 0.3}, Case{"axial_infinite", 0.3},
+                                           Case{"spherical_mirror", 0.2}),
                          [](const auto& info) { return std::string(info.param.family); });
 
 class CalibrateErrors : public ::testing::Test {

@@ -90,6 +90,121 @@ TEST(SchurComplementPoseInformation, IsTheInverseOfThePoseBlockOfTheFullInverse)
   }
 }
 
+// On a linear least-squares problem with the gold-standard layout the diagnostics are exact: the deletion
+// chi^2 of block i equals its residual (point re-fitted) under the pose solved WITHOUT block i, weighted by
+// the inverse of its predicted covariance sigma^2 (I + G_i S_(i)^-1 G_i^T); the leverages sum to the pose size.
+TEST(ComputeCorrespondenceInfluences, MatchLeaveOneOutOnALinearProblem) {
+  Random rng(3);
+  constexpr int kPoseSize = 6, kPoints = 12;
+  constexpr double kSigma = 0.01;
+  Eigen::MatrixXd dense;
+  const ceres::CRSMatrix crs = BlockJacobian(kPoseSize, kPoints, &rng, &dense);
+  Eigen::VectorXd y(dense.rows());
+  for (int r = 0; r < y.size(); ++r) y(r) = kSigma * rng.Normal();
+  y(4 * 5) += 0.2;  // block 5: an outlier
+  // Full solution and its residuals r = J theta - y (Ceres' sign).
+  const Eigen::VectorXd theta = dense.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd r = dense * theta - y;
+  const std::vector<double> residuals(r.data(), r.data() + r.size());
+  Eigen::MatrixXd information;
+  ASSERT_TRUE(SchurComplementPoseInformation(crs, kPoseSize, 4, kPoints, &information));
+  std::vector<CorrespondenceInfluence> influences;
+  ASSERT_TRUE(ComputeCorrespondenceInfluences(crs, residuals, kPoseSize, 4, kPoints, information,
+                                              Eigen::MatrixXd::Zero(kPoseSize, 0), kSigma, 1e-12, &influences));
+  ASSERT_EQ(influences.size(), static_cast<size_t>(kPoints));
+  double total_leverage = 0.0;
+  int worst = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    const CorrespondenceInfluence& c = influences[i];
+    total_leverage += c.leverage;
+    EXPECT_EQ(c.dof, 1);
+    EXPECT_TRUE(c.testable);
+    if (c.deletion_chi2 > influences[worst].deletion_chi2) worst = i;
+    // Leave block i out: its rows and its point's columns.
+    std::vector<int> rows, cols;
+    for (int row = 0; row < dense.rows(); ++row) {
+      if (row / 4 != i) rows.push_back(row);
+    }
+    for (int col = 0; col < dense.cols(); ++col) {
+      if (col < kPoseSize || (col - kPoseSize) / 3 != i) cols.push_back(col);
+    }
+    const Eigen::MatrixXd j_out = dense(rows, cols);
+    const Eigen::VectorXd theta_out = j_out.colPivHouseholderQr().solve(y(rows));
+    Eigen::MatrixXd s_out;
+    {
+      const Eigen::MatrixXd full_inverse = (j_out.transpose() * j_out).inverse();
+      s_out = full_inverse.topLeftCorner(kPoseSize, kPoseSize).inverse();
+    }
+    const Eigen::MatrixXd a = dense.block(4 * i, 0, 4, kPoseSize);
+    const Eigen::MatrixXd b = dense.block(4 * i, kPoseSize + 3 * i, 4, 3);
+    const Eigen::Vector4d n = Eigen::JacobiSVD<Eigen::MatrixXd>(b, Eigen::ComputeFullU).matrixU().col(3);
+    const double rho = n.dot(a * theta_out.head(kPoseSize) - y.segment(4 * i, 4));
+    const Eigen::VectorXd g = a.transpose() * n;
+    const double predicted_variance = kSigma * kSigma * (1.0 + g.dot(s_out.ldlt().solve(g)));
+    EXPECT_NEAR(c.deletion_chi2, rho * rho / predicted_variance, 1e-8 * (1.0 + c.deletion_chi2)) << "block " << i;
+    EXPECT_NEAR(c.leverage, g.dot(information.ldlt().solve(g)), 1e-10);
+  }
+  EXPECT_NEAR(total_leverage, kPoseSize, 1e-9);
+  EXPECT_EQ(worst, 5);
+  EXPECT_GT(influences[5].deletion_chi2, 25.0);  // 5 sigma
+  // The unobservable motions are projected out: with one pose direction declared unobservable the leverages
+  // sum to 5.
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(kPoseSize, 1);
+  u(2, 0) = 1.0;
+  ASSERT_TRUE(ComputeCorrespondenceInfluences(crs, residuals, kPoseSize, 4, kPoints, information, u, kSigma, 1e-12,
+                                              &influences));
+  total_leverage = 0.0;
+  for (const CorrespondenceInfluence& c : influences) total_leverage += c.leverage;
+  EXPECT_NEAR(total_leverage, kPoseSize - 1, 1e-9);
+  // Bad input is refused.
+  EXPECT_FALSE(ComputeCorrespondenceInfluences(crs, std::vector<double>(3), kPoseSize, 4, kPoints, information,
+                                               Eigen::MatrixXd::Zero(kPoseSize, 0), kSigma, 1e-12, &influences));
+  EXPECT_FALSE(ComputeCorrespondenceInfluences(crs, residuals, kPoseSize, 4, kPoints, information,
+                                               Eigen::MatrixXd::Zero(kPoseSize, 0), 0.0, 1e-12, &influences));
+}
+
+// A block that alone fixes a pose direction cannot be checked by the others.
+TEST(ComputeCorrespondenceInfluences, ABlockThatAloneFixesADirectionIsNotTestable) {
+  // Pose-only, 1 residual per block: blocks 0..9 constrain pose columns 0-1, block 10 alone column 2.
+  constexpr int kBlocks = 11;
+  ceres::CRSMatrix crs;
+  crs.num_rows = kBlocks;
+  crs.num_cols = 3;
+  crs.rows.push_back(0);
+  Random rng(5);
+  for (int i = 0; i < kBlocks; ++i) {
+    if (i < kBlocks - 1) {
+      crs.cols.insert(crs.cols.end(), {0, 1});
+      crs.values.insert(crs.values.end(), {rng.Normal(), rng.Normal()});
+    } else {
+      crs.cols.push_back(2);
+      crs.values.push_back(1.0);
+    }
+    crs.rows.push_back(static_cast<int>(crs.cols.size()));
+  }
+  Eigen::MatrixXd information;
+  ASSERT_TRUE(SchurComplementPoseInformation(crs, 3, 1, 0, &information));
+  std::vector<CorrespondenceInfluence> influences;
+  ASSERT_TRUE(ComputeCorrespondenceInfluences(crs, std::vector<double>(kBlocks, 0.0), 3, 1, 0, information,
+                                              Eigen::MatrixXd::Zero(3, 0), 0.01, 1e-12, &influences));
+  EXPECT_NEAR(influences.back().leverage, 1.0, 1e-12);
+  EXPECT_FALSE(influences.back().testable);
+  EXPECT_TRUE(influences.front().testable);
+}
+
+TEST(ChiSquareSurvival, MatchesTabulatedQuantiles) {
+  // 95% and 99.9% quantiles of chi^2(1..4).
+  const double q95[] = {3.841459, 5.991465, 7.814728, 9.487729};
+  const double q999[] = {10.827566, 13.815511, 16.266236, 18.466827};
+  for (int dof = 1; dof <= 4; ++dof) {
+    EXPECT_NEAR(ChiSquareSurvival(q95[dof - 1], dof), 0.05, 1e-7) << dof;
+    EXPECT_NEAR(ChiSquareSurvival(q999[dof - 1], dof), 0.001, 1e-8) << dof;
+  }
+  EXPECT_EQ(ChiSquareSurvival(0.0, 1), 1.0);
+  EXPECT_EQ(ChiSquareSurvival(-1.0, 3), 1.0);
+  EXPECT_LT(ChiSquareSurvival(1e4, 2), 1e-300);
+}
+
 TEST(PoseCovarianceFromInformation, InvertsOnlyTheObservableDirections) {
   Random rng(2);
   Eigen::Matrix<double, 6, 6> a;

@@ -1,3 +1,5 @@
 ncsfm_add_test(NAME estimate_relative_pose SRCS estimate_relative_pose_test.cc LINK_LIBS ncsfm_twoview ncsfm_testing)
 ncsfm_add_test(NAME estimate_relative_pose_robust SRCS estimate_relative_pose_robust_test.cc
   LINK_LIBS ncsfm_twoview ncsfm_testing)
+ncsfm_add_test(NAME estimate_relative_pose_refined SRCS estimate_relative_pose_refined_test.cc
+  LINK_LIBS ncsfm_twoview ncsfm_datagen_lib ncsfm_testing)

@@ -1,5 +1,6 @@
 #include "ncsfm/refine/pose_covariance.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -9,37 +10,55 @@ namespace ncsfm {
 namespace {
 
 constexpr double kPointPseudoInverseRcond = 1e-12;
+// A correspondence is testable if every eigenvalue of its leverage matrix H_i is below 1 minus this margin.
+constexpr double kUntestableLeverageMargin = 1e-9;
+
+// Checks that `jacobian` has the layout of SchurComplementPoseInformation; *num_blocks receives the number of
+// residual blocks.
+bool CheckJacobianLayout(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block, int num_points,
+                         int* num_blocks) {
+  if (pose_size <= 0 || residuals_per_block <= 0 || num_points < 0) return false;
+  if (jacobian.num_cols != pose_size + 3 * num_points) return false;
+  if (jacobian.num_rows % residuals_per_block != 0) return false;
+  *num_blocks = jacobian.num_rows / residuals_per_block;
+  if (num_points > 0 && *num_blocks != num_points) return false;
+  return static_cast<int>(jacobian.rows.size()) == jacobian.num_rows + 1;
+}
+
+// The pose columns *a and point columns *b (zero without points) of residual block `block`. Returns false if
+// the block touches another block's point.
+bool ExtractBlock(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block, int num_points,
+                  int block, Eigen::MatrixXd* a, Eigen::MatrixXd* b) {
+  a->setZero(residuals_per_block, pose_size);
+  b->setZero(residuals_per_block, 3);
+  const int point_col = pose_size + 3 * block;
+  for (int r = 0; r < residuals_per_block; ++r) {
+    const int row = block * residuals_per_block + r;
+    for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+      const int col = jacobian.cols[k];
+      if (col < pose_size) {
+        (*a)(r, col) = jacobian.values[k];
+      } else if (num_points > 0 && col >= point_col && col < point_col + 3) {
+        (*b)(r, col - point_col) = jacobian.values[k];
+      } else {
+        return false;
+      }
+    }
+  }
+  return true;
+}
 
 }  // namespace
 
 bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
                                     int num_points, Eigen::MatrixXd* information) {
-  if (pose_size <= 0 || residuals_per_block <= 0 || num_points < 0) return false;
-  if (jacobian.num_cols != pose_size + 3 * num_points) return false;
-  if (jacobian.num_rows % residuals_per_block != 0) return false;
-  const int num_blocks = jacobian.num_rows / residuals_per_block;
-  if (num_points > 0 && num_blocks != num_points) return false;
-  if (static_cast<int>(jacobian.rows.size()) != jacobian.num_rows + 1) return false;
-
+  int num_blocks = 0;
+  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, &num_blocks)) return false;
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(pose_size, pose_size);
-  Eigen::MatrixXd a(residuals_per_block, pose_size);
-  Eigen::MatrixXd b(residuals_per_block, 3);
+  Eigen::MatrixXd a, b;
   for (int block = 0; block < num_blocks; ++block) {
-    a.setZero();
-    b.setZero();
-    const int point_col = pose_size + 3 * block;
-    for (int r = 0; r < residuals_per_block; ++r) {
-      const int row = block * residuals_per_block + r;
-      for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
-        const int col = jacobian.cols[k];
-        if (col < pose_size) {
-          a(r, col) = jacobian.values[k];
-        } else if (num_points > 0 && col >= point_col && col < point_col + 3) {
-          b(r, col - point_col) = jacobian.values[k];
-        } else {
-          return false;  // a block touching another block's point: not the layout described
-        }
-      }
+    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) {
+      return false;  // a block touching another block's point: not the layout described
     }
     s.noalias() += a.transpose() * a;
     if (num_points == 0) continue;
@@ -57,6 +76,83 @@ bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_s
   }
   *information = 0.5 * (s + s.transpose());
   return true;
+}
+
+bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std::vector<double>& residuals,
+                                     int pose_size, int residuals_per_block, int num_points,
+                                     const Eigen::MatrixXd& information, const Eigen::MatrixXd& unobservable,
+                                     double sigma_rad, double min_reciprocal_condition_number,
+                                     std::vector<CorrespondenceInfluence>* influences) {
+  int num_blocks = 0;
+  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, &num_blocks)) return false;
+  if (static_cast<int>(residuals.size()) != jacobian.num_rows || !(sigma_rad > 0.0)) return false;
+  if (information.rows() != pose_size || information.cols() != pose_size || !information.allFinite()) return false;
+  if (unobservable.rows() != pose_size || unobservable.cols() >= pose_size || !unobservable.allFinite()) return false;
+  // S^+ = V (V^T S V)^+ V^T, V an orthonormal basis of the complement of the unobservable motions.
+  const int u = static_cast<int>(unobservable.cols());
+  Eigen::MatrixXd q = Eigen::MatrixXd::Identity(pose_size, pose_size);
+  if (u > 0) q = Eigen::JacobiSVD<Eigen::MatrixXd>(unobservable, Eigen::ComputeFullU).matrixU();
+  const Eigen::MatrixXd v = q.rightCols(pose_size - u);
+  const Eigen::MatrixXd reduced = v.transpose() * information * v;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (reduced + reduced.transpose()));
+  const int k = pose_size - u;
+  const double max_eig = eig.eigenvalues()(k - 1);
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(k);
+  for (int i = 0; i < k; ++i) {
+    const double lambda = eig.eigenvalues()(i);
+    if (max_eig > 0.0 && lambda > min_reciprocal_condition_number * max_eig) inv(i) = 1.0 / lambda;
+  }
+  const Eigen::MatrixXd w = v * eig.eigenvectors();
+  const Eigen::MatrixXd s_pinv = w * inv.asDiagonal() * w.transpose();
+
+  influences->assign(num_blocks, CorrespondenceInfluence());
+  Eigen::MatrixXd a, b;
+  for (int block = 0; block < num_blocks; ++block) {
+    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) return false;
+    const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + block * residuals_per_block, residuals_per_block);
+    // N: orthonormal basis of the complement of range(B) (the left singular vectors beyond its rank).
+    Eigen::MatrixXd n = Eigen::MatrixXd::Identity(residuals_per_block, residuals_per_block);
+    int rank = 0;
+    if (num_points > 0) {
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(b, Eigen::ComputeFullU);
+      const Eigen::VectorXd& sv = svd.singularValues();
+      for (int i = 0; i < sv.size(); ++i) {
+        if (sv(i) > std::sqrt(kPointPseudoInverseRcond) * sv(0)) ++rank;
+      }
+      n = svd.matrixU();
+    }
+    const int dof = residuals_per_block - rank;
+    CorrespondenceInfluence& out = (*influences)[block];
+    out.dof = dof;
+    if (dof == 0) continue;
+    const Eigen::MatrixXd nn = n.rightCols(dof);
+    const Eigen::MatrixXd g = nn.transpose() * a;  // dof x pose_size
+    const Eigen::VectorXd rho = nn.transpose() * r;
+    const Eigen::MatrixXd h = g * s_pinv * g.transpose();
+    out.leverage = std::clamp(h.trace(), 0.0, 1.0);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> h_eig(0.5 * (h + h.transpose()));
+    if (!(h_eig.eigenvalues().maxCoeff() < 1.0 - kUntestableLeverageMargin)) continue;
+    // (I - H)^-1 in H's eigenbasis.
+    const Eigen::VectorXd z = h_eig.eigenvectors().transpose() * rho;
+    double chi2 = 0.0;
+    for (int i = 0; i < dof; ++i) chi2 += z(i) * z(i) / (1.0 - h_eig.eigenvalues()(i));
+    out.deletion_chi2 = chi2 / (sigma_rad * sigma_rad);
+    out.testable = true;
+  }
+  return true;
+}
+
+double ChiSquareSurvival(double x, int dof) {
+  if (!(x > 0.0)) return 1.0;
+  // Q(x; k + 2) = Q(x; k) + (x/2)^(k/2) e^(-x/2) / Gamma(k/2 + 1), from Q(x; 1) = erfc(sqrt(x/2)) and
+  // Q(x; 2) = e^(-x/2).
+  const double half = 0.5 * x;
+  int k = dof % 2 == 1 ? 1 : 2;
+  double q = k == 1 ? std::erfc(std::sqrt(half)) : std::exp(-half);
+  for (; k < dof; k += 2) {
+    q += std::exp(0.5 * k * std::log(half) - half - std::lgamma(0.5 * k + 1.0));
+  }
+  return std::min(q, 1.0);
 }
 
 Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid3d& cam2_from_cam1,

@@ -1,6 +1,8 @@
 #ifndef NCSFM_REFINE_POSE_COVARIANCE_H_
 #define NCSFM_REFINE_POSE_COVARIANCE_H_
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <ceres/crs_matrix.h>
 
@@ -36,6 +38,45 @@ struct PoseCovariance {
 // Returns false (and leaves *information untouched) if the layout does not match the matrix.
 bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
                                     int num_points, Eigen::MatrixXd* information);
+
+// First-order regression diagnostics of one correspondence of a refined problem (points eliminated):
+//   leverage: h_i = tr(G_i S^+ G_i^T) in [0, 1], the share of the pose information that correspondence i
+//     carries (sum over i = the number of observable pose DOF). h_i near 1: the pose direction it fixes is fixed
+//     by it alone, so the others cannot check it.
+//   deletion_chi2: rho_i^T (I - H_i)^-1 rho_i / sigma^2, H_i = G_i S^+ G_i^T, the squared residual of
+//     correspondence i under the pose the OTHER correspondences give, divided by its predicted variance
+//     (externally studentised residual, squared; ~ chi^2(dof) for an inlier whatever its leverage). A
+//     mismatch that happens to fit the final pose (small rho_i) but alone pulls a weakly observed direction
+//     (large h_i) has a small residual and a large deletion_chi2.
+//   dof: the number of residuals the point does not absorb (1 for a gold-standard block whose point is fixed by
+//     its two rays, 1 for a Sampson block); 0 if nothing is left to test.
+// Here G_i = N_i^T A_i and rho_i = N_i^T r_i, with N_i an orthonormal basis of the complement of the range of
+// B_i (all of R^m without points), A_i, B_i the pose and point columns of block i and r_i its residuals.
+struct CorrespondenceInfluence {
+  double leverage = 0.0;
+  double deletion_chi2 = 0.0;
+  int dof = 0;
+  // Whether the others determine every pose direction this correspondence constrains (h_i < 1 - 1e-9);
+  // deletion_chi2 is 0 when not.
+  bool testable = false;
+};
+
+// The diagnostics above for every residual block, from the Jacobian and residuals of one evaluation (same
+// layout as SchurComplementPoseInformation), the pose information S of that Jacobian, the motions the class
+// cannot observe in the same pose coordinates (pose_size x u, e.g. UnobservablePoseDirections mapped to them;
+// S^+ is taken on their orthogonal complement V: V (V^T S V)^+ V^T, so that the numerically tiny information
+// along an exact symmetry is never inverted) and the noise level sigma (radians). V^T S V is inverted on its
+// eigenvalues above min_reciprocal_condition_number times the largest. Returns false if the layout does not
+// match, residuals or unobservable have the wrong size, or sigma <= 0.
+bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std::vector<double>& residuals,
+                                     int pose_size, int residuals_per_block, int num_points,
+                                     const Eigen::MatrixXd& information, const Eigen::MatrixXd& unobservable,
+                                     double sigma_rad, double min_reciprocal_condition_number,
+                                     std::vector<CorrespondenceInfluence>* influences);
+
+// P(chi^2(dof) > x), the upper tail of the chi-square distribution with dof >= 1 degrees of freedom (closed form
+// for integer dof); 1 for x <= 0.
+double ChiSquareSurvival(double x, int dof);
 
 // The pose motions two views of the class cannot observe (MATH.md §5), as orthonormal columns in the pose
 // coordinates above, at the pose cam2_from_cam1 (frames as the rays are given):

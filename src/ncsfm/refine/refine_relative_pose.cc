@@ -164,6 +164,8 @@ bool RefineOptions::IsValid(std::string* error) const {
     return fail("the sparse linear solvers need a sparse linear algebra library, and this Ceres has none");
   }
   if (!(noise_sigma_rad >= 0.0) || !std::isfinite(noise_sigma_rad)) return fail("noise_sigma_rad must be >= 0");
+  if (!(deletion_test_alpha >= 0.0 && deletion_test_alpha < 1.0)) return fail("deletion_test_alpha must be in [0, 1)");
+  if (max_num_rejections < 0) return fail("max_num_rejections must be >= 0");
   if (!(min_reciprocal_condition_number > 0.0 && min_reciprocal_condition_number < 1.0)) {
     return fail("min_reciprocal_condition_number must be in (0, 1)");
   }
@@ -253,7 +255,7 @@ Status MakeWorkingFrames(const std::vector<Ray>& rays1, const std::vector<Ray>& 
 }
 
 ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, double* pose,
-                                     std::vector<Eigen::Vector4d>* points) {
+                                     const std::vector<double*>& points) {
   ceres::Solver::Options solver_options;
   solver_options.max_num_iterations = options.max_num_iterations;
   solver_options.function_tolerance = options.function_tolerance;
@@ -268,7 +270,7 @@ ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, do
   solver_options.linear_solver_type = options.linear_solver_type;
   if (IsSchurSolver(options.linear_solver_type)) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (Eigen::Vector4d& h : *points) ordering->AddElementToGroup(h.data(), 0);
+    for (double* h : points) ordering->AddElementToGroup(h, 0);
     ordering->AddElementToGroup(pose, 1);
     solver_options.linear_solver_ordering = ordering;
     if (options.linear_solver_type == ceres::ITERATIVE_SCHUR) solver_options.preconditioner_type = ceres::SCHUR_JACOBI;
@@ -276,41 +278,117 @@ ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, do
   return solver_options;
 }
 
-// Fills result->covariance (see RefineOptions::noise_sigma_rad and pose_covariance.h). Changes the pose manifold
-// of `problem`, so it must come last.
-void ComputeCovariance(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
-                       double final_cost, const std::vector<ceres::ResidualBlockId>& residual_blocks, double* pose,
-                       std::vector<Eigen::Vector4d>* points, ceres::Problem* problem, RefineResult* result) {
-  const int n = static_cast<int>(residual_blocks.size());
-  const int redundancy = n - PoseTangentSize(camera_class);
-  double sigma = options.noise_sigma_rad;
-  if (sigma == 0.0 && redundancy > 0) sigma = std::sqrt(2.0 * final_cost / redundancy);
-  if (!(sigma > 0.0)) {
-    result->covariance_message = redundancy > 0 ? "the final cost is zero: no noise level to scale the covariance"
-                                                : "no redundancy (N = k) to estimate the noise: set noise_sigma_rad";
-    return;
+// One Ceres problem over the correspondences in `active` (indices into the working-frame rays), sharing the
+// pose block and the points with the caller, who keeps them between rounds of the deletion test.
+struct RefinementProblem {
+  ceres::Problem problem;
+  std::vector<int> active;
+  std::vector<ceres::ResidualBlockId> residual_blocks;  // residual_blocks[k] is correspondence active[k]
+  std::vector<double*> point_blocks;                    // empty for kSampson
+};
+
+void BuildProblem(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
+                  double point_scale, const std::vector<int>& active, double* pose, std::vector<Eigen::Vector4d>* points,
+                  RefinementProblem* p) {
+  const bool gold = options.mode == RefineMode::kGoldStandard;
+  p->active = active;
+  p->problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, frames.d1, frames.d2).release());
+  ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
+  p->residual_blocks.reserve(active.size());
+  for (int i : active) {
+    if (gold) {
+      double* h = (*points)[i].data();
+      p->residual_blocks.push_back(p->problem.AddResidualBlock(
+          GoldStandardAngularError::Create(frames.rays1[i], frames.rays2[i], point_scale), loss, pose, h));
+      p->problem.SetManifold(h, new ceres::SphereManifold<4>);
+      p->point_blocks.push_back(h);
+    } else {
+      p->residual_blocks.push_back(
+          p->problem.AddResidualBlock(SampsonAngularError::Create(frames.rays1[i], frames.rays2[i]), loss, pose));
+    }
   }
-  // The information of the full 6-DOF pose, whatever the class: swap the pose manifold for the unconstrained one
-  // (tangent: half rotation vector on the left, then t'), eliminate the points, and change the columns to
-  // [omega; dt] of the original frames: omega = 2 delta, and t' = t + R c1 - c2 gives dt' = dt - [R c1]x omega.
-  problem->SetManifold(pose, new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
+}
+
+// The Jacobian and residuals of the solved problem with respect to the unconstrained 6-DOF pose (tangent: half
+// rotation vector on the left, then t') and the points, the loss applied, and the pose information S with the
+// points eliminated (in those coordinates). Changes the pose manifold of the problem: it cannot be solved again.
+bool EvaluateFullPoseJacobian(const RefineOptions& options, double* pose, RefinementProblem* p,
+                              ceres::CRSMatrix* jacobian, std::vector<double>* residuals,
+                              Eigen::MatrixXd* information) {
+  p->problem.SetManifold(pose,
+                         new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
   ceres::Problem::EvaluateOptions eval;
-  eval.residual_blocks = residual_blocks;
+  eval.residual_blocks = p->residual_blocks;
   eval.parameter_blocks.push_back(pose);
-  for (Eigen::Vector4d& h : *points) eval.parameter_blocks.push_back(h.data());
+  for (double* h : p->point_blocks) eval.parameter_blocks.push_back(h);
   eval.apply_loss_function = true;
   eval.num_threads = options.num_threads;
-  ceres::CRSMatrix jacobian;
-  Eigen::MatrixXd information;
-  const bool gold = !points->empty();
-  if (!problem->Evaluate(eval, nullptr, nullptr, nullptr, &jacobian) ||
-      !SchurComplementPoseInformation(jacobian, 6, gold ? 4 : 1, gold ? n : 0, &information)) {
-    result->covariance_message = "the Jacobian could not be evaluated";
-    return;
-  }
+  const bool gold = !p->point_blocks.empty();
+  const int n = static_cast<int>(p->residual_blocks.size());
+  return p->problem.Evaluate(eval, nullptr, residuals, nullptr, jacobian) &&
+         SchurComplementPoseInformation(*jacobian, 6, gold ? 4 : 1, gold ? n : 0, information);
+}
+
+// The noise level of RefineOptions::noise_sigma_rad: given, or sqrt(2 cost / (N - k)); 0 if neither.
+double NoiseSigma(const RefineOptions& options, CameraClass camera_class, int num_correspondences, double final_cost) {
+  if (options.noise_sigma_rad > 0.0) return options.noise_sigma_rad;
+  const int redundancy = num_correspondences - PoseTangentSize(camera_class);
+  return redundancy > 0 ? std::sqrt(2.0 * final_cost / redundancy) : 0.0;
+}
+
+// The linear map from the pose coordinates of pose_covariance.h, [omega; dt] (original frames), to those of the
+// evaluated Jacobian, [delta; dt'] (half rotation vector, working-frame translation): delta = omega / 2 and,
+// from t' = t + R c1 - c2, dt' = dt - [R c1]x omega.
+Eigen::Matrix<double, 6, 6> JacobianCoordinatesFromPose(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& c1) {
   Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Identity();
   m.topLeftCorner<3, 3>() *= 0.5;
-  m.bottomLeftCorner<3, 3>() = -Skew(result->cam2_from_cam1.rotation * frames.c1);
+  m.bottomLeftCorner<3, 3>() = -Skew(cam2_from_cam1.rotation * c1);
+  return m;
+}
+
+// The position in p.active of the correspondence the deletion test sets aside, or -1.
+int WorstDeletionResidual(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
+                          const double* pose, const ceres::CRSMatrix& jacobian, const std::vector<double>& residuals,
+                          const Eigen::MatrixXd& information, double sigma, const RefinementProblem& p) {
+  const bool gold = !p.point_blocks.empty();
+  // The class's unobservable motions, from [omega; dt] (original frames) to the Jacobian's [delta; dt'].
+  const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
+  const Rigid3d cam2_from_cam1(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * frames.c1 + frames.c2);
+  const Eigen::MatrixXd unobservable =
+      JacobianCoordinatesFromPose(cam2_from_cam1, frames.c1) *
+      UnobservablePoseDirections(camera_class, cam2_from_cam1, frames.c1, frames.c2, frames.d1, frames.d2);
+  std::vector<CorrespondenceInfluence> influences;
+  if (!ComputeCorrespondenceInfluences(jacobian, residuals, 6, gold ? 4 : 1,
+                                       gold ? static_cast<int>(p.point_blocks.size()) : 0, information, unobservable,
+                                       sigma, options.min_reciprocal_condition_number, &influences)) {
+    return -1;
+  }
+  // Weighted Bonferroni: correspondence i is tested at level alpha h_i / sum_j h_j. The weights sum to 1, so
+  // an outlier-free set loses a correspondence with probability <= alpha, and a correspondence that carries a
+  // large share of the information (whose error would do the most harm) is tested most strictly.
+  double total_leverage = 0.0;
+  for (const CorrespondenceInfluence& c : influences) total_leverage += c.leverage;
+  if (!(total_leverage > 0.0)) return -1;
+  int worst = -1;
+  double worst_ratio = 1.0;  // p-value / level
+  for (size_t k = 0; k < influences.size(); ++k) {
+    const CorrespondenceInfluence& c = influences[k];
+    if (!c.testable || c.dof == 0 || !(c.leverage > 0.0)) continue;
+    const double level = options.deletion_test_alpha * c.leverage / total_leverage;
+    const double ratio = ChiSquareSurvival(c.deletion_chi2, c.dof) / level;
+    if (ratio < worst_ratio) {
+      worst_ratio = ratio;
+      worst = static_cast<int>(k);
+    }
+  }
+  return worst;
+}
+
+// Fills result->covariance from the pose information of the evaluated Jacobian (see RefineOptions::noise_sigma_rad
+// and pose_covariance.h), in the coordinates [omega; dt] of the original frames.
+void ComputeCovariance(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
+                       double sigma, const Eigen::MatrixXd& information, RefineResult* result) {
+  const Eigen::Matrix<double, 6, 6> m = JacobianCoordinatesFromPose(result->cam2_from_cam1, frames.c1);
   const Eigen::Matrix<double, 6, 6> pose_information = m.transpose() * information * m;
   const Eigen::MatrixXd unobservable =
       UnobservablePoseDirections(camera_class, result->cam2_from_cam1, frames.c1, frames.c2, frames.d1, frames.d2);
@@ -320,6 +398,19 @@ void ComputeCovariance(const RefineOptions& options, CameraClass camera_class, c
   } else {
     result->covariance_message = "the pose information matrix is zero or not finite";
   }
+}
+
+// The norm of correspondence i's residual block (no loss) at `pose` and, in gold-standard mode, `point`.
+double ResidualNorm(const RefineOptions& options, const WorkingFrames& frames, int i, double point_scale,
+                    const double* pose, const Eigen::Vector4d& point) {
+  if (options.mode == RefineMode::kGoldStandard) {
+    const GoldStandardAngularError cost(frames.rays1[i], frames.rays2[i], point_scale);
+    double r[4];
+    return cost(pose, point.data(), r) ? Eigen::Map<const Eigen::Vector4d>(r).norm() : M_PI;
+  }
+  const SampsonAngularError cost(frames.rays1[i], frames.rays2[i]);
+  double r = 0.0;
+  return cost(pose, &r) ? std::abs(r) : M_PI;
 }
 
 }  // namespace
@@ -335,6 +426,7 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   if (!status.ok()) return status;
 
   const int n = static_cast<int>(rays1.size());
+  const int k = PoseTangentSize(camera_class);
   const bool gold = options.mode == RefineMode::kGoldStandard;
   RefineResult out;
   out.unobservable = UnobservableFlags(camera_class);
@@ -348,71 +440,102 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   double point_scale = 1.0;
   if (gold) points = InitialPoints(frames.rays1, frames.rays2, frames.initial, &point_scale);
 
-  ceres::Problem problem;
-  problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, frames.d1, frames.d2).release());
-  ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
-  std::vector<ceres::ResidualBlockId> residual_blocks;
-  residual_blocks.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    if (gold) {
-      residual_blocks.push_back(problem.AddResidualBlock(
-          GoldStandardAngularError::Create(frames.rays1[i], frames.rays2[i], point_scale), loss, pose,
-          points[i].data()));
-      problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
-    } else {
-      residual_blocks.push_back(
-          problem.AddResidualBlock(SampsonAngularError::Create(frames.rays1[i], frames.rays2[i]), loss, pose));
-    }
-  }
-
-  const ceres::Solver::Options solver_options = SolverOptions(options, gold, pose, &points);
-  const Clock::time_point solve_start = Clock::now();
-  out.setup_time_s = Seconds(start, solve_start);
+  // Solve; then, while the deletion test finds a correspondence the others contradict, set it aside and solve
+  // again from the current estimate. The last problem's Jacobian also gives the covariance.
+  std::vector<int> active(n);
+  for (int i = 0; i < n; ++i) active[i] = i;
+  std::unique_ptr<RefinementProblem> problem;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  out.solve_time_s = Seconds(solve_start, Clock::now());
+  ceres::CRSMatrix jacobian;
+  std::vector<double> residuals;
+  Eigen::MatrixXd information;
+  bool have_jacobian = false;
+  double sigma = 0.0;
+  out.setup_time_s = Seconds(start, Clock::now());
+  for (int round = 0;; ++round) {
+    problem = std::make_unique<RefinementProblem>();
+    BuildProblem(options, camera_class, frames, point_scale, active, pose, &points, problem.get());
+    const Clock::time_point solve_start = Clock::now();
+    ceres::Solve(SolverOptions(options, gold, pose, problem->point_blocks), &problem->problem, &summary);
+    out.solve_time_s += Seconds(solve_start, Clock::now());
+    if (!summary.IsSolutionUsable()) {
+      return Status(StatusCode::kNoSolution,
+                    "Ceres: " + std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
+                        summary.message);
+    }
+    if (round == 0) out.initial_cost = summary.initial_cost;
+    out.num_iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    sigma = NoiseSigma(options, camera_class, static_cast<int>(active.size()), summary.final_cost);
+    const bool test = options.deletion_test_alpha > 0.0 && round < options.max_num_rejections &&
+                      static_cast<int>(active.size()) > k + 1 && sigma > 0.0;
+    have_jacobian = false;
+    if (!test && !options.compute_covariance) break;
+    const Clock::time_point evaluate_start = Clock::now();
+    have_jacobian = EvaluateFullPoseJacobian(options, pose, problem.get(), &jacobian, &residuals, &information);
+    out.covariance_time_s += Seconds(evaluate_start, Clock::now());
+    if (!test || !have_jacobian) break;
+    const int worst =
+        WorstDeletionResidual(options, camera_class, frames, pose, jacobian, residuals, information, sigma, *problem);
+    if (worst < 0) break;
+    out.rejected.push_back(active[worst]);
+    active.erase(active.begin() + worst);
+  }
   out.termination_type = ceres::TerminationTypeToString(summary.termination_type);
   out.message = summary.message;
-  if (!summary.IsSolutionUsable()) {
-    return Status(StatusCode::kNoSolution, "Ceres: " + out.termination_type + ": " + summary.message);
-  }
   out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.num_iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-  out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
+
   // Back from the working frames: t = t' - R c1 + c2; X'1 = L x / w -> (x, w / L) -> X1 = X'1 + c1.
   const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
   out.cam2_from_cam1 = Rigid3d(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * frames.c1 + frames.c2);
-  out.points1.reserve(points.size());
-  for (const Eigen::Vector4d& h : points) {
-    const double w = h(3) / point_scale;
-    out.points1.push_back((Eigen::Vector4d() << h.head<3>() + w * frames.c1, w).finished().normalized());
+  if (gold && !out.rejected.empty()) {
+    // Rejected correspondences: the midpoint of their rays under the refined pose (working frames).
+    std::vector<Ray> r1, r2;
+    for (int i : out.rejected) {
+      r1.push_back(frames.rays1[i]);
+      r2.push_back(frames.rays2[i]);
+    }
+    const Rigid3d refined_working(r, Eigen::Map<const Eigen::Vector3d>(pose + 4));
+    double rejected_scale = 1.0;
+    const std::vector<Eigen::Vector4d> h = InitialPoints(r1, r2, refined_working, &rejected_scale);
+    for (size_t j = 0; j < h.size(); ++j) {
+      // Same homogeneous scale as the other points: X = L x / w.
+      const Eigen::Vector4d p(h[j](0), h[j](1), h[j](2), h[j](3) * point_scale / rejected_scale);
+      points[out.rejected[j]] = p.normalized();
+    }
+  }
+  if (gold) {
+    out.points1.reserve(points.size());
+    for (const Eigen::Vector4d& h : points) {
+      const double w = h(3) / point_scale;
+      out.points1.push_back((Eigen::Vector4d() << h.head<3>() + w * frames.c1, w).finished().normalized());
+    }
   }
 
   // Per-correspondence angular errors: the residual norms without the loss.
-  ceres::Problem::EvaluateOptions eval;
-  eval.residual_blocks = residual_blocks;
-  eval.apply_loss_function = false;
-  eval.num_threads = options.num_threads;
-  std::vector<double> residuals;
-  if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, nullptr)) {
-    return Status(StatusCode::kNoSolution, "the residuals cannot be evaluated at the refined pose");
-  }
-  const int per_block = gold ? 4 : 1;
   out.angular_errors_rad.resize(n);
+  std::vector<char> is_rejected(n, 0);
+  for (int i : out.rejected) is_rejected[i] = 1;
   double sum_sq = 0.0;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Map<const Eigen::VectorXd> ri(residuals.data() + per_block * i, per_block);
-    out.angular_errors_rad[i] = ri.norm();
-    sum_sq += ri.squaredNorm();
+    const Eigen::Vector4d point = gold ? points[i] : Eigen::Vector4d::Zero();
+    out.angular_errors_rad[i] = ResidualNorm(options, frames, i, point_scale, pose, point);
+    if (!is_rejected[i]) sum_sq += out.angular_errors_rad[i] * out.angular_errors_rad[i];
   }
-  out.rms_angular_error_deg = std::sqrt(sum_sq / n) * 180.0 / M_PI;
+  out.rms_angular_error_deg = std::sqrt(sum_sq / static_cast<double>(active.size())) * 180.0 / M_PI;
 
   if (options.compute_covariance) {
-    const Clock::time_point cov_start = Clock::now();
-    ComputeCovariance(options, camera_class, frames, summary.final_cost, residual_blocks, pose, &points, &problem,
-                      &out);
-    out.covariance_time_s = Seconds(cov_start, Clock::now());
+    if (!(sigma > 0.0)) {
+      const int redundancy = static_cast<int>(active.size()) - k;
+      out.covariance_message = redundancy > 0 ? "the final cost is zero: no noise level to scale the covariance"
+                                              : "no redundancy (N = k) to estimate the noise: set noise_sigma_rad";
+    } else if (!have_jacobian) {
+      out.covariance_message = "the Jacobian could not be evaluated";
+    } else {
+      const Clock::time_point cov_start = Clock::now();
+      ComputeCovariance(options, camera_class, frames, sigma, information, &out);
+      out.covariance_time_s += Seconds(cov_start, Clock::now());
+    }
   }
   out.total_time_s = Seconds(start, Clock::now());
   *result = std::move(out);

@@ -66,6 +66,19 @@ struct RefineOptions {
   double noise_sigma_rad = 0.0;
   // Information eigenvalues below this times the largest are treated as unobservable (not inverted).
   double min_reciprocal_condition_number = 1e-12;
+  // Deletion test (Baarda's data snooping) after the solve: each correspondence's residual under the pose the
+  // OTHERS give, in units of its predicted standard deviation (pose_covariance.h, CorrespondenceInfluence:
+  // deletion_chi2 ~ chi^2(dof) for an inlier, whatever its leverage h_i, with sigma the noise level above).
+  // Correspondence i is tested at level alpha h_i / sum_j h_j (weighted Bonferroni: an outlier-free set loses a
+  // correspondence with probability <= alpha; N equal leverages: |t| > 3.5 sigma at N = 120, 4.1 at N = 1000;
+  // h = 0.9 of 6: 2.7 sigma). While some correspondence fails, the one with the smallest p-value / level is set
+  // aside and the problem solved again from the current estimate, at most max_num_rejections times.
+  // This is what a residual threshold and a robust loss cannot do: a mismatch that triangulates where it fits
+  // the pose and alone fixes a weakly observed direction (a near point that carries 90% of the information on
+  // the scale of a nearly central camera) has a small residual and pulls the pose by many sigma. With a robust
+  // loss the test sees the reweighted problem and is weaker. 0 disables the test.
+  double deletion_test_alpha = 0.05;
+  int max_num_rejections = 10;
 
   bool IsValid(std::string* error) const;
 };
@@ -74,16 +87,22 @@ struct RefineResult {
   Rigid3d cam2_from_cam1;  // refined pose, X2 = R X1 + t
   // Gold standard: the refined scene points in the view-1 frame, one per correspondence (empty for kSampson),
   // homogeneous and of unit norm: h = (x, w), X = x / w; w = 0 for a point at infinity in direction x.
-  // The fitted rays point from each origin o towards x - w o (view 1), i.e. towards X when w > 0.
+  // The fitted rays point from each origin o towards x - w o (view 1), i.e. towards X when w > 0. A rejected
+  // correspondence (see `rejected`) gets the midpoint of its two rays under the refined pose.
   std::vector<Eigen::Vector4d> points1;
-  // Ceres' cost 0.5 sum_i rho(|r_i|^2), radians^2, before and after.
+  // Ceres' cost 0.5 sum_i rho(|r_i|^2), radians^2, before the first and after the last solve (without the
+  // rejected correspondences).
   double initial_cost = 0.0;
   double final_cost = 0.0;
   // Per correspondence i, e_i in radians: gold standard sqrt(theta1^2 + theta2^2) with theta_v the angle at
   // the ray origin between observed ray v and the direction to the refined point (the norm of r_i, no loss);
   // Sampson |r_i|. Under the noise model e_i^2 / sigma^2 is ~ chi^2(1), so the RMS is ~ sigma.
+  // Rejected correspondences (see RefineOptions::deletion_test_alpha) have no part in the pose; their e_i is
+  // measured at the midpoint of the two rays under the refined pose.
   std::vector<double> angular_errors_rad;
-  double rms_angular_error_deg = 0.0;  // sqrt(mean_i e_i^2), degrees, over all correspondences
+  double rms_angular_error_deg = 0.0;  // sqrt(mean_i e_i^2), degrees, over the correspondences not rejected
+  // Indices (into the input) of the correspondences the deletion test set aside, in the order they were.
+  std::vector<int> rejected;
   int num_iterations = 0;              // successful + unsuccessful Ceres steps
   bool converged = false;              // Ceres reported CONVERGENCE
   std::string termination_type;        // ceres::TerminationTypeToString
@@ -97,7 +116,7 @@ struct RefineResult {
   PoseCovariance covariance;
   // Wall-clock times, seconds.
   double setup_time_s = 0.0;       // validation, triangulation, problem construction
-  double solve_time_s = 0.0;       // ceres::Solve
+  double solve_time_s = 0.0;       // ceres::Solve, all rounds of the deletion test
   double covariance_time_s = 0.0;  // Jacobian evaluation and Schur complement
   double total_time_s = 0.0;
 };

@@ -1,0 +1,125 @@
+#include "ncsfm/twoview/estimate_relative_pose_refined.h"
+
+#include <cmath>
+#include <utility>
+
+#include "ncsfm/pose/angular_error.h"
+
+namespace ncsfm {
+namespace {
+
+// RANSAC's residual (ransac/relative_pose_estimator.h).
+double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, const Ray& ray1, const Ray& ray2) {
+  return camera_class == CameraClass::kCentralInfinite ? UnsignedAngularGap(cam2_from_cam1, ray1, ray2)
+                                                       : AngularError(cam2_from_cam1, ray1, ray2);
+}
+
+}  // namespace
+
+bool InlierRefinementOptions::IsValid(std::string* error) const {
+  std::string e;
+  if (!refine.IsValid(&e)) {
+    if (error) *error = "refine: " + e;
+    return false;
+  }
+  if (!(max_error > 0.0) || !std::isfinite(max_error)) {
+    if (error) *error = "max_error must be positive and finite";
+    return false;
+  }
+  if (max_refinement_rounds < 1) {
+    if (error) *error = "max_refinement_rounds must be >= 1";
+    return false;
+  }
+  return true;
+}
+
+Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const std::vector<Ray>& rays1,
+                                   const std::vector<Ray>& rays2, CameraClass camera_class,
+                                   const Rigid3d& initial_cam2_from_cam1, const std::vector<char>& initial_inlier_mask,
+                                   InlierRefinementReport* report) {
+  *report = InlierRefinementReport();
+  std::string error;
+  if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+  const size_t n = rays1.size();
+  if (rays2.size() != n || initial_inlier_mask.size() != n) {
+    return Status(StatusCode::kInvalidArgument, "rays1, rays2 and the inlier mask must have the same size");
+  }
+  report->cam2_from_cam1 = initial_cam2_from_cam1;
+  report->inlier_mask = initial_inlier_mask;
+  report->angular_errors_rad.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    report->angular_errors_rad[i] = InlierResidual(camera_class, initial_cam2_from_cam1, rays1[i], rays2[i]);
+  }
+  std::vector<char> is_rejected(n, 0);
+  for (int round = 0; round < options.max_refinement_rounds; ++round) {
+    std::vector<Ray> in1, in2;
+    std::vector<int> index;
+    for (size_t i = 0; i < n; ++i) {
+      if (!report->inlier_mask[i]) continue;
+      in1.push_back(rays1[i]);
+      in2.push_back(rays2[i]);
+      index.push_back(static_cast<int>(i));
+    }
+    RefineResult refined;
+    report->refine_status =
+        RefineRelativePose(options.refine, in1, in2, camera_class, report->cam2_from_cam1, &refined);
+    ++report->num_refinement_rounds;
+    if (!report->refine_status.ok()) break;
+    for (int& j : refined.rejected) {
+      j = index[j];  // into the input
+      is_rejected[j] = 1;
+      report->rejected.push_back(j);
+    }
+    report->cam2_from_cam1 = refined.cam2_from_cam1;
+    report->refinement = std::move(refined);
+    report->refined = true;
+    // Inliers under the refined pose. If they are the set just refined less its rejections, that refinement
+    // is final.
+    bool same_set = true;
+    for (size_t i = 0; i < n; ++i) {
+      report->angular_errors_rad[i] = InlierResidual(camera_class, report->cam2_from_cam1, rays1[i], rays2[i]);
+      const char inlier = !is_rejected[i] && report->angular_errors_rad[i] < options.max_error;
+      same_set &= inlier == (report->inlier_mask[i] && !is_rejected[i]);
+      report->inlier_mask[i] = inlier;
+    }
+    if (same_set) break;
+  }
+  report->num_inliers = 0;
+  for (char m : report->inlier_mask) report->num_inliers += m;
+  return Status::Ok();
+}
+
+bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
+  std::string e;
+  if (!robust.IsValid(&e)) {
+    if (error) *error = e;
+    return false;
+  }
+  InlierRefinementOptions r;
+  r.refine = refine;
+  r.max_error = robust.ransac.max_error;
+  r.max_refinement_rounds = max_refinement_rounds;
+  return r.IsValid(error);
+}
+
+Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
+                                   const std::vector<Ray>& rays2, RefinedRelativePoseReport* report) {
+  *report = RefinedRelativePoseReport();
+  std::string error;
+  if (!options.IsValid(&error)) {
+    report->robust.two_view.status = Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+    return report->robust.two_view.status;
+  }
+  const Status s = EstimateRelativePoseRobust(options.robust, rays1, rays2, &report->robust);
+  if (!s.ok()) return s;
+  InlierRefinementOptions refine;
+  refine.refine = options.refine;
+  refine.max_error = options.robust.ransac.max_error;
+  refine.max_refinement_rounds = options.max_refinement_rounds;
+  RefineRelativePoseOnInliers(refine, rays1, rays2, report->robust.two_view.camera_class,
+                              report->robust.two_view.best()->cam2_from_cam1, report->robust.inlier_mask,
+                              &report->refinement);
+  return s;
+}
+
+}  // namespace ncsfm

@@ -1,0 +1,84 @@
+#ifndef NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_REFINED_H_
+#define NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_REFINED_H_
+
+#include <string>
+#include <vector>
+
+#include "ncsfm/classify/camera_class.h"
+#include "ncsfm/geometry/plucker_line.h"
+#include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/refine/refine_relative_pose.h"
+#include "ncsfm/twoview/estimate_relative_pose_robust.h"
+#include "ncsfm/util/status.h"
+
+namespace ncsfm {
+
+// Refinement of a robust estimate on its inliers, with the inliers re-decided:
+//   1. RefineRelativePose on the inliers (gold standard by default), whose deletion test sets aside the
+//      correspondences the others contradict (refine_relative_pose.h, RefineOptions::deletion_test_alpha);
+//   2. the inliers re-decided under the refined pose with RANSAC's residual (angular error from each ray's
+//      origin; the unsigned angular gap for orthographic cameras) below max_error, the correspondences set aside
+//      in step 1 staying out, and step 1 repeated on the new set until it no longer changes, at most
+//      max_refinement_rounds refinements in all. A linear estimate with a poor scale (nearly central cameras)
+//      misses inliers that the refined pose recovers, and those carry much of the information on the scale.
+//
+// Pose convention: cam2_from_cam1, X2 = R X1 + t, in the caller's local frames (shared/RAYFILE.md).
+struct InlierRefinementOptions {
+  // No robust loss by default: the RANSAC threshold has removed the gross outliers and the deletion test the
+  // subtle ones; a Huber loss at the scale of the noise would down-weight a quarter of the inliers and weaken
+  // the test (which then sees the reweighted problem).
+  RefineOptions refine;
+  double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
+  int max_refinement_rounds = 3;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct InlierRefinementReport {
+  // The final pose: the last successful refinement, or the initial pose if the first one failed.
+  Rigid3d cam2_from_cam1;
+  bool refined = false;           // cam2_from_cam1 comes from a refinement
+  Status refine_status;           // of the last refinement attempted
+  RefineResult refinement;        // the last successful refinement (covariance included)
+  int num_refinement_rounds = 0;  // refinements run
+  // Final inliers: the residual under cam2_from_cam1 below max_error, minus the rejected ones. They are the
+  // correspondences `refinement` was computed on unless the last refinement failed.
+  std::vector<char> inlier_mask;
+  int num_inliers = 0;
+  std::vector<double> angular_errors_rad;  // the residual of every correspondence under cam2_from_cam1
+  std::vector<int> rejected;               // set aside by the deletion test (indices into the input), all rounds
+};
+
+// Refines initial_cam2_from_cam1 on the correspondences with initial_inlier_mask[i] != 0. Returns
+// kInvalidArgument for invalid options or sizes that differ, else OK: a failed refinement is not an error (the
+// report keeps the last good pose and refine_status says why). Never throws.
+Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const std::vector<Ray>& rays1,
+                                   const std::vector<Ray>& rays2, CameraClass camera_class,
+                                   const Rigid3d& initial_cam2_from_cam1, const std::vector<char>& initial_inlier_mask,
+                                   InlierRefinementReport* report);
+
+// ncsfm's robust two-view pipeline with refinement (issue 5): EstimateRelativePoseRobust (class detection,
+// canonical frames, LO-MSAC, linear fit on the inliers), then RefineRelativePoseOnInliers from its best
+// candidate and inliers, with the same threshold (options.robust.ransac.max_error).
+struct RefinedRelativePoseOptions {
+  RobustRelativePoseOptions robust;
+  RefineOptions refine;
+  int max_refinement_rounds = 3;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RefinedRelativePoseReport {
+  RobustRelativePoseReport robust;     // class, frames, essential matrix, candidates, RANSAC inliers
+  InlierRefinementReport refinement;   // the final pose and inliers
+
+  const Status& status() const { return robust.status(); }
+};
+
+// Returns the robust estimate's status (kInvalidArgument also for invalid options). Never throws.
+Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
+                                   const std::vector<Ray>& rays2, RefinedRelativePoseReport* report);
+
+}  // namespace ncsfm
+
+#endif  // NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_REFINED_H_

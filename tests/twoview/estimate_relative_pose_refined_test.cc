@@ -1,0 +1,160 @@
+#include "ncsfm/twoview/estimate_relative_pose_refined.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "data_gen/synthetic_world.h"
+#include "ncsfm/testing/synthetic_scene.h"
+
+namespace ncsfm {
+namespace {
+
+constexpr double kOnePixelRad = 1.0 / 800.0;
+// chi^2(3) at 99.9%: a translation error this many "sigmas" (squared, in the reported covariance) is wrong.
+constexpr double kChi2Dof3Q999 = 16.27;
+
+// The case of issue 5: ncsfm_datagen --family=spherical_mirror --num_correspondences=150 --noise_px=1
+// --focal_px=800 --random_local_frames --outlier_ratio=0.2 --seed=7.
+SyntheticWorld SphericalMirrorSeed7() {
+  WorldOptions options;
+  options.family = "spherical_mirror";
+  options.num_correspondences = 150;
+  options.noise_rad = kOnePixelRad;
+  options.outlier_ratio = 0.2;
+  options.random_local_frames = true;
+  options.seed = 7;
+  SyntheticWorld world;
+  EXPECT_TRUE(GenerateWorld(options, &world).ok());
+  return world;
+}
+
+// dt^T Sigma_t^-1 dt of the refined translation against the truth.
+double TranslationChi2(const RefineResult& refined, const Rigid3d& truth) {
+  const Eigen::Vector3d dt = refined.cam2_from_cam1.translation - truth.translation;
+  return dt.dot(refined.covariance.covariance.bottomRightCorner<3, 3>().ldlt().solve(dt));
+}
+
+// Regression (issue 5): among the 120 true inliers of this nearly central camera, RANSAC keeps one mismatch
+// (row 126) that fits the pose within 0.01 deg because it triangulates at 1.2 m (the scene is at 4-9 m), where
+// it carries ~90% of the information on the scale of t. Refined with it, t was 0.164 off in x with a reported
+// sigma of 0.022 (7 sigma); the covariance itself was right for the data given (and it matches the spread on
+// clean data). The deletion test sets the mismatch aside.
+TEST(RefineRelativePoseDeletionTest, SetsAsideTheMismatchThatFixesTheScale) {
+  const SyntheticWorld world = SphericalMirrorSeed7();
+  constexpr int kMismatch = 126;
+  ASSERT_TRUE(world.is_outlier[kMismatch]);
+  std::vector<Ray> rays1, rays2;
+  int mismatch_index = -1;
+  for (size_t i = 0; i < world.rays1.size(); ++i) {
+    if (world.is_outlier[i] && static_cast<int>(i) != kMismatch) continue;
+    if (static_cast<int>(i) == kMismatch) mismatch_index = static_cast<int>(rays1.size());
+    rays1.push_back(world.rays1[i]);
+    rays2.push_back(world.rays2[i]);
+  }
+  RefineOptions without_test;
+  without_test.deletion_test_alpha = 0.0;
+  RefineResult trusting;
+  ASSERT_TRUE(RefineRelativePose(without_test, rays1, rays2, world.camera_class, world.cam2_from_cam1, &trusting).ok());
+  ASSERT_TRUE(trusting.has_covariance);
+  EXPECT_TRUE(trusting.rejected.empty());
+  EXPECT_GT(TranslationChi2(trusting, world.cam2_from_cam1), 4.0 * kChi2Dof3Q999);
+  // It fits: well inside the inlier threshold (0.25 deg), so no residual test sees it.
+  EXPECT_LT(trusting.angular_errors_rad[mismatch_index], 0.1 * M_PI / 180.0);
+
+  RefineResult tested;
+  ASSERT_TRUE(RefineRelativePose(RefineOptions(), rays1, rays2, world.camera_class, world.cam2_from_cam1, &tested).ok());
+  ASSERT_TRUE(tested.has_covariance);
+  EXPECT_EQ(tested.rejected, std::vector<int>{mismatch_index});
+  EXPECT_LT(TranslationChi2(tested, world.cam2_from_cam1), kChi2Dof3Q999);
+  // Under the pose of the others (at the midpoint of its rays) it is not even an inlier.
+  EXPECT_GT(tested.angular_errors_rad[mismatch_index], 0.25 * M_PI / 180.0);
+  std::printf("[ deletion ] mismatch error %.4f deg fitted, %.4f deg set aside\n",
+              trusting.angular_errors_rad[mismatch_index] * 180.0 / M_PI,
+              tested.angular_errors_rad[mismatch_index] * 180.0 / M_PI);
+  // The weak scale is reported as such: sigma(|t|) is several % of |t|.
+  const Eigen::Vector3d t_hat = world.cam2_from_cam1.translation.normalized();
+  const double scale_sigma = std::sqrt(t_hat.dot(tested.covariance.covariance.bottomRightCorner<3, 3>() * t_hat));
+  EXPECT_GT(scale_sigma, 0.03 * world.cam2_from_cam1.translation.norm());
+}
+
+// The whole pipeline on the same file: the pose is within 3 sigma of its covariance, the mismatch is out.
+TEST(EstimateRelativePoseRefined, SphericalMirrorSeed7IsConsistentWithItsCovariance) {
+  const SyntheticWorld world = SphericalMirrorSeed7();
+  RefinedRelativePoseReport report;
+  ASSERT_TRUE(EstimateRelativePoseRefined(RefinedRelativePoseOptions(), world.rays1, world.rays2, &report).ok());
+  const InlierRefinementReport& r = report.refinement;
+  ASSERT_TRUE(r.refined) << r.refine_status.message();
+  EXPECT_TRUE(report.robust.inlier_mask[126]);  // RANSAC accepts it ...
+  EXPECT_FALSE(r.inlier_mask[126]);             // ... the refinement does not.
+  EXPECT_NE(std::find(r.rejected.begin(), r.rejected.end(), 126), r.rejected.end());
+  EXPECT_LT(RotationAngleBetween(r.cam2_from_cam1.rotation, world.cam2_from_cam1.rotation), 0.1 * M_PI / 180.0);
+  EXPECT_LT(TranslationChi2(r.refinement, world.cam2_from_cam1), kChi2Dof3Q999);
+  int false_inliers = 0, recalled = 0;
+  for (size_t i = 0; i < world.is_outlier.size(); ++i) {
+    false_inliers += world.is_outlier[i] && r.inlier_mask[i];
+    recalled += !world.is_outlier[i] && r.inlier_mask[i];
+  }
+  EXPECT_EQ(false_inliers, 0);
+  EXPECT_GE(recalled, 0.95 * world.InlierIndices().size());
+}
+
+// A linear estimate whose scale is off misses inliers that the refined pose recovers: the inlier rounds bring
+// them back (spherical mirror, seed 61: RANSAC's pose has |t| 0.6 too long and misses 5 of the 120 inliers).
+TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
+  WorldOptions options;
+  options.family = "spherical_mirror";
+  options.num_correspondences = 150;
+  options.noise_rad = kOnePixelRad;
+  options.outlier_ratio = 0.2;
+  options.random_local_frames = true;
+  options.seed = 61;
+  SyntheticWorld world;
+  ASSERT_TRUE(GenerateWorld(options, &world).ok());
+  RefinedRelativePoseOptions one_round, rounds;
+  one_round.max_refinement_rounds = 1;
+  RefinedRelativePoseReport single, repeated;
+  ASSERT_TRUE(EstimateRelativePoseRefined(one_round, world.rays1, world.rays2, &single).ok());
+  ASSERT_TRUE(EstimateRelativePoseRefined(rounds, world.rays1, world.rays2, &repeated).ok());
+  ASSERT_TRUE(single.refinement.refined && repeated.refinement.refined);
+  auto recalled_in = [&world](const std::vector<char>& mask) {
+    int n = 0;
+    for (size_t i = 0; i < mask.size(); ++i) n += mask[i] && !world.is_outlier[i];
+    return n;
+  };
+  EXPECT_LT(recalled_in(single.robust.inlier_mask), static_cast<int>(world.InlierIndices().size()));
+  EXPECT_GT(repeated.refinement.num_refinement_rounds, 1);
+  EXPECT_EQ(recalled_in(repeated.refinement.inlier_mask), static_cast<int>(world.InlierIndices().size()));
+  EXPECT_GT(TranslationChi2(single.refinement.refinement, world.cam2_from_cam1), kChi2Dof3Q999);
+  EXPECT_LT(TranslationChi2(repeated.refinement.refinement, world.cam2_from_cam1), kChi2Dof3Q999);
+}
+
+TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
+  SyntheticSceneOptions scene_options;
+  scene_options.num_correspondences = 40;
+  const SyntheticScene scene = MakeSyntheticScene(scene_options);
+  RefinedRelativePoseOptions bad;
+  bad.max_refinement_rounds = 0;
+  RefinedRelativePoseReport report;
+  EXPECT_EQ(EstimateRelativePoseRefined(bad, scene.rays1, scene.rays2, &report).code(), StatusCode::kInvalidArgument);
+  InlierRefinementReport refined;
+  EXPECT_EQ(RefineRelativePoseOnInliers(InlierRefinementOptions(), scene.rays1, scene.rays2, CameraClass::kNonCentral,
+                                        scene.cam2_from_cam1, std::vector<char>(3, 1), &refined)
+                .code(),
+            StatusCode::kInvalidArgument);
+  // Too few inliers to refine: OK, the initial pose is kept and refine_status says why.
+  std::vector<char> mask(scene.rays1.size(), 0);
+  mask[0] = mask[1] = 1;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), scene.rays1, scene.rays2, CameraClass::kNonCentral,
+                                          scene.cam2_from_cam1, mask, &refined)
+                  .ok());
+  EXPECT_FALSE(refined.refined);
+  EXPECT_EQ(refined.refine_status.code(), StatusCode::kUnderdetermined);
+  EXPECT_EQ(refined.num_inliers, 2);
+}
+
+}  // namespace
+}  // namespace ncsfm
