@@ -16,3 +16,8 @@ if(TARGET gflags)
   target_compile_options(ncsfm_datagen PRIVATE -Wall -Wextra)
   target_link_libraries(ncsfm_datagen PRIVATE ncsfm_datagen_lib gflags)
 endif()
+
+# The robust test matrix of issue 5 (scenes and scoring), shared by tests/twoview and ncsfm_bench.
+add_library(ncsfm_robust_matrix robust_matrix.cc)
+target_compile_options(ncsfm_robust_matrix PRIVATE -Wall -Wextra)
+target_link_libraries(ncsfm_robust_matrix PUBLIC ncsfm_datagen_lib ncsfm_twoview ncsfm_refine ncsfm_testing)

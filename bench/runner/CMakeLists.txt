@@ -17,12 +17,13 @@ ncsfm_add_internal_library(NAME ncsfm_bench_runner
     plots.cc
     progress.cc
     results_csv.cc
+    robust_matrix_run.cc
     scoring.cc
     statistics.cc
     svg_plot.cc
     sweep.cc
     timed_call.cc
-  PUBLIC_LINK_LIBS ncsfm_twoview ncsfm_refine ncsfm_testing ncsfm_classify ncsfm_geometry opengv Threads::Threads)
+  PUBLIC_LINK_LIBS ncsfm_robust_matrix ncsfm_twoview ncsfm_refine ncsfm_testing ncsfm_classify ncsfm_geometry opengv Threads::Threads)
 target_include_directories(ncsfm_bench_runner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 
 add_executable(ncsfm_bench main.cc)

@@ -3,12 +3,14 @@
 //
 //   ncsfm_bench --preset=quick --out=/tmp/bench_quick
 //   ncsfm_bench --preset=full --threads=2 --out=bench_full
+//   ncsfm_bench --preset=robust --threads=2 --out=bench_robust
 //   ncsfm_bench --families=rig,pinhole --methods=opengv_17pt,opengv_nonlinear --noise_px=0,1,2 --trials=50
 //
 // A preset fills every sweep flag that is not given explicitly on the command line.
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,13 +25,18 @@
 #include "bench/runner/plots.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/results_csv.h"
+#include "bench/runner/robust_matrix_run.h"
 #include "bench/runner/svg_plot.h"
 #include "bench/runner/sweep.h"
 #include "bench/runner/timed_call.h"
 
 DEFINE_string(preset, "quick",
               "quick (4 trials, RANSAC capped at 100 iterations: about 1 min of CPU per core on 2 cores), full "
-              "(50 trials, wide sweeps, OpenGV's default cap of 1000 iterations: hours) or none (flags only)");
+              "(50 trials, wide sweeps, OpenGV's default cap of 1000 iterations: hours), robust (issue 5: the robust "
+              "pipelines side by side, N = 100 and 1000 x 0% and 50% outliers at 1 px, 5 trials, 1 s of CPU per call: "
+              "a few minutes), robust_matrix (issue 5's robust test matrix, data_gen/robust_matrix.h: 8 families x N = 100, "
+              "1000 x 30%, 50% outliers x 100 trials of ncsfm's pipeline; --families (its names), --n, --outlier_ratio, "
+              "--trials, --ransac_max_iterations (default 100000) override) or none (flags only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
 DEFINE_string(n, "30,100,300", "N values (correspondences) of the N sweep (preset)");
@@ -105,7 +112,18 @@ struct Preset {
   int trials;
   double time_limit_ms;
   int ransac_max_iterations;
+  bool product_grid = false;
+  std::string families = "all";  // used unless --families is given
+  std::string methods = "all";    // used unless --methods is given
 };
+
+// The robust preset (issue 5): ncsfm's robust pipeline (with and without refinement) against OpenGV's RANSAC with
+// each minimal/linear solver followed by optimize_nonlinear, on the product grid below. RANSAC is capped at
+// 10,000 samples (about 1 s for ncsfm's 17-ray samples at 50% outliers) so that every call ends within the CPU
+// budget of 1 s instead of being abandoned.
+constexpr const char* kRobustFamilies = "rig,random-rays,stereo-bar,x-slit,pushbroom,pinhole";
+constexpr const char* kRobustMethods =
+    "ncsfm_ransac,ncsfm_refined,opengv_ransac_6pt_nl,opengv_ransac_ge_nl,opengv_ransac_17pt_nl";
 
 bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (name == "quick") {
@@ -113,11 +131,13 @@ bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   } else if (name == "full") {
     *preset = {"20,30,50,100,200,500,1000", "0,0.25,0.5,1,2,4", "0,0.1,0.2,0.3,0.4,0.5", 100, 0.5, 0.0, 50,
                2000.0, 1000};
+  } else if (name == "robust") {
+    *preset = {"100,1000", "1", "0,0.5", 100, 1.0, 0.0, 5, 1000.0, 10000, true, kRobustFamilies, kRobustMethods};
   } else if (name == "none") {
     *preset = {FLAGS_n, FLAGS_noise_px, FLAGS_outlier_ratio, FLAGS_base_n, FLAGS_base_noise_px,
                FLAGS_base_outlier_ratio, FLAGS_trials, FLAGS_time_limit_ms, FLAGS_ransac_max_iterations};
   } else {
-    *error = "--preset must be quick, full or none";
+    *error = "--preset must be quick, full, robust or none";
     return false;
   }
   if (IsSet("n")) preset->n = FLAGS_n;
@@ -129,6 +149,9 @@ bool GetPreset(const std::string& name, Preset* preset, std::string* error) {
   if (IsSet("trials")) preset->trials = FLAGS_trials;
   if (IsSet("time_limit_ms")) preset->time_limit_ms = FLAGS_time_limit_ms;
   if (IsSet("ransac_max_iterations")) preset->ransac_max_iterations = FLAGS_ransac_max_iterations;
+  if (IsSet("product_grid")) preset->product_grid = FLAGS_product_grid;
+  if (IsSet("families")) preset->families = FLAGS_families;
+  if (IsSet("methods")) preset->methods = FLAGS_methods;
   return true;
 }
 
@@ -136,10 +159,10 @@ bool BuildConfig(SweepConfig* config, std::string* error) {
   Preset preset;
   if (!GetPreset(FLAGS_preset, &preset, error)) return false;
   config->families.clear();
-  if (FLAGS_families == "all") {
+  if (preset.families == "all") {
     config->families = AllFamilies();
   } else {
-    for (const std::string& name : SplitList(FLAGS_families)) {
+    for (const std::string& name : SplitList(preset.families)) {
       const std::optional<Family> family = FamilyFromName(name);
       if (!family) {
         *error = "unknown family '" + name + "' (see --list)";
@@ -148,7 +171,8 @@ bool BuildConfig(SweepConfig* config, std::string* error) {
       config->families.push_back(*family);
     }
   }
-  const std::vector<std::string> method_names = FLAGS_methods == "all" ? AllMethodNames() : SplitList(FLAGS_methods);
+  const std::vector<std::string> method_names =
+      preset.methods == "all" ? AllMethodNames() : SplitList(preset.methods);
   if (!SelectMethods(method_names, &config->methods, error)) return false;
   if (!ParseNumbers("n", preset.n, &config->num_correspondences, error) ||
       !ParseNumbers("noise_px", preset.noise_px, &config->noise_px, error) ||
@@ -158,7 +182,7 @@ bool BuildConfig(SweepConfig* config, std::string* error) {
   config->base_n = preset.base_n;
   config->base_noise_px = preset.base_noise_px;
   config->base_outlier_ratio = preset.base_outlier_ratio;
-  config->product_grid = FLAGS_product_grid;
+  config->product_grid = preset.product_grid;
   config->trials = preset.trials;
   config->threads = FLAGS_threads > 0 ? FLAGS_threads : std::max(1u, std::thread::hardware_concurrency());
   config->time_limit_ms = preset.time_limit_ms;
@@ -190,6 +214,55 @@ bool WriteFile(const std::filesystem::path& path, const std::string& content, st
   return true;
 }
 
+// --preset=robust_matrix: the full robust test matrix; writes robust_matrix.md in --out and prints it.
+int RunRobustMatrixPreset(const std::string& command_line) {
+  RobustMatrixConfig config;
+  std::string error;
+  if (IsSet("families")) {
+    config.families.clear();
+    for (const std::string& name : SplitList(FLAGS_families)) {
+      RobustFamily f;
+      if (!RobustFamilyFromName(name, &f)) {
+        std::fprintf(stderr, "ncsfm_bench: unknown robust-matrix family '%s'\n", name.c_str());
+        return 2;
+      }
+      config.families.push_back(f);
+    }
+  }
+  if ((IsSet("n") && !ParseNumbers("n", FLAGS_n, &config.num_correspondences, &error)) ||
+      (IsSet("outlier_ratio") && !ParseNumbers("outlier_ratio", FLAGS_outlier_ratio, &config.outlier_ratios, &error))) {
+    std::fprintf(stderr, "ncsfm_bench: %s\n", error.c_str());
+    return 2;
+  }
+  if (IsSet("trials")) config.trials = FLAGS_trials;
+  if (IsSet("ransac_max_iterations")) config.ransac_max_iterations = FLAGS_ransac_max_iterations;
+  config.threads = FLAGS_threads > 0 ? FLAGS_threads : std::max(1u, std::thread::hardware_concurrency());
+  if (config.trials < 1 || config.ransac_max_iterations < 1) {
+    std::fprintf(stderr, "ncsfm_bench: --trials and --ransac_max_iterations must be >= 1\n");
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<RobustMatrixCell> cells;
+  if (!RunRobustMatrix(config, &cells, &error)) {
+    std::fprintf(stderr, "ncsfm_bench: %s\n", error.c_str());
+    return 1;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char header[256];
+  std::snprintf(header, sizeof(header), "%zu cells x %d trials on %d threads, wall time %.1f s, RANSAC cap %d samples\n\n",
+                cells.size(), config.trials, config.threads, seconds, config.ransac_max_iterations);
+  const std::string md = "Command: `" + command_line + "`\n\n" + header + FormatRobustMatrix(cells);
+  const std::filesystem::path out(FLAGS_out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !WriteFile(out / "robust_matrix.md", md, &error)) {
+    std::fprintf(stderr, "ncsfm_bench: cannot write %s/robust_matrix.md\n", out.string().c_str());
+    return 1;
+  }
+  std::printf("%s", md.c_str());
+  return 0;
+}
+
 int Run(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
@@ -203,6 +276,7 @@ int Run(int argc, char** argv) {
     std::printf("\n");
     return 0;
   }
+  if (FLAGS_preset == "robust_matrix") return RunRobustMatrixPreset(command_line);
   SweepConfig config;
   std::string error;
   if (!BuildConfig(&config, &error)) {

@@ -15,7 +15,8 @@ namespace bench {
 //                 (the class is given, as a calibrated system knows it; its geometry is fitted to the rays).
 //   ncsfm_ransac: EstimateRelativePoseRobust, LO-MSAC over that solver with angular residuals;
 //                 options.inlier_threshold_rad, ransac_max_iterations, ransac_confidence and seed are used.
-//   ncsfm_refined: ncsfm_ransac, then RefineRelativePose (gold standard, Huber loss) on its inliers.
+//   ncsfm_refined: EstimateRelativePoseRefined: ncsfm_ransac, then RefineRelativePose (gold standard, deletion
+//     test) on its inliers, the inliers re-decided and refined again until they settle (no covariance).
 void AppendNcsfmMethods(std::vector<std::shared_ptr<const Method>>* methods);
 
 }  // namespace bench

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 namespace ncsfm {
@@ -12,6 +13,9 @@ namespace {
 constexpr double kPointPseudoInverseRcond = 1e-12;
 // A correspondence is testable if every eigenvalue of its leverage matrix H_i is below 1 minus this margin.
 constexpr double kUntestableLeverageMargin = 1e-9;
+// The fast path of ComputeCorrespondenceInfluences takes B^T B's eigenvalues above this times the largest as
+// rank 3 (well above the general path's threshold, so that the two agree wherever the fast path is taken).
+constexpr double kFastPathRankRcond = 1e-8;
 
 // Checks that `jacobian` has the layout of SchurComplementPoseInformation; *num_blocks receives the number of
 // residual blocks.
@@ -45,6 +49,28 @@ bool ExtractBlock(const ceres::CRSMatrix& jacobian, int pose_size, int residuals
       }
     }
   }
+  return true;
+}
+
+// The common gold-standard block (4 residuals, a point fixed by its two rays: B of rank 3, one residual left):
+// N is the last column of B's Householder Q. Returns false (nothing written) if B is not clearly of rank 3.
+bool FullRankPointFastPath(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::Ref<const Eigen::VectorXd>& r,
+                           const Eigen::MatrixXd& s_pinv, double sigma_rad, CorrespondenceInfluence* out) {
+  const Eigen::Matrix<double, 4, 3> b4 = b;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(b4.transpose() * b4, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  if (!(ev(2) > 0.0) || !(ev(0) > kFastPathRankRcond * ev(2))) return false;
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(b4);
+  const Eigen::Vector4d n = qr.householderQ() * Eigen::Vector4d::UnitW();
+  const Eigen::VectorXd g = a.transpose() * n;
+  const double rho = n.dot(r);
+  const double h = g.dot(s_pinv * g);
+  out->dof = 1;
+  out->leverage = std::clamp(h, 0.0, 1.0);
+  if (!(h < 1.0 - kUntestableLeverageMargin)) return true;
+  out->deletion_chi2 = rho * rho / ((1.0 - h) * sigma_rad * sigma_rad);
+  out->testable = true;
   return true;
 }
 
@@ -110,6 +136,10 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
   for (int block = 0; block < num_blocks; ++block) {
     if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) return false;
     const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + block * residuals_per_block, residuals_per_block);
+    CorrespondenceInfluence& out = (*influences)[block];
+    if (num_points > 0 && residuals_per_block == 4 && FullRankPointFastPath(a, b, r, s_pinv, sigma_rad, &out)) {
+      continue;
+    }
     // N: orthonormal basis of the complement of range(B) (the left singular vectors beyond its rank).
     Eigen::MatrixXd n = Eigen::MatrixXd::Identity(residuals_per_block, residuals_per_block);
     int rank = 0;
@@ -122,7 +152,6 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
       n = svd.matrixU();
     }
     const int dof = residuals_per_block - rank;
-    CorrespondenceInfluence& out = (*influences)[block];
     out.dof = dof;
     if (dof == 0) continue;
     const Eigen::MatrixXd nn = n.rightCols(dof);
