@@ -10,4 +10,9 @@ ncsfm_add_library(NAME ncsfm_solvers
     # Central cameras (finite and infinite centre).
     essential_central_8pt.cc
     essential_central_infinite_4pt.cc
-  PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry)
+    # Minimal non-linear solvers (RANSAC hypotheses).
+    generalized_relative_pose_6pt.cc
+    central_relative_pose_5pt.cc
+  PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry
+  # OpenGV's five-point solvers (central_relative_pose_5pt.cc); not in any public header.
+  PRIVATE_LINK_LIBS opengv)
