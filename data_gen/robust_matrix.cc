@@ -10,6 +10,7 @@
 
 #include "data_gen/synthetic_world.h"
 #include "ncsfm/geometry/skew.h"
+#include "ncsfm/pose/angular_error.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
 
@@ -71,6 +72,13 @@ bool MakeMirrorCase(int n, double outlier_ratio, uint64_t seed, RobustCase* c, s
   c->cam2_from_cam1 = world.cam2_from_cam1;
   c->canonical_from_local = world.canonical_from_local;
   return true;
+}
+
+// RANSAC's residual of correspondence i under the true pose (twoview/estimate_relative_pose_refined.h).
+double TrueResidual(const RobustCase& c, int i) {
+  return c.camera_class == CameraClass::kCentralInfinite
+             ? UnsignedAngularGap(c.cam2_from_cam1, c.rays1[i], c.rays2[i])
+             : AngularError(c.cam2_from_cam1, c.rays1[i], c.rays2[i]);
 }
 
 }  // namespace
@@ -245,12 +253,16 @@ RobustTrialResult RunRobustTrial(const RobustCase& c, RefinedRelativePoseOptions
   if (out.tolerances.scale_observable) {
     out.scale_error_fraction = std::abs(estimate.translation.norm() / truth.translation.norm() - 1.0);
   }
+  // Recall over the true inliers that pass the threshold under the TRUE pose: the noise model rebuilds each ray
+  // through a displaced point (the ray stays in its class), which for slit cameras can move the ray's origin
+  // along the slit and turn it by more than the threshold; no estimator can call those inliers.
   int inliers = 0, recalled = 0;
   const std::vector<char>& mask = report.refinement.inlier_mask;
+  const double threshold = options.robust.ransac.max_error;
   for (size_t i = 0; i < c.is_outlier.size(); ++i) {
     if (c.is_outlier[i]) {
       out.false_inliers += mask[i];
-    } else {
+    } else if (TrueResidual(c, static_cast<int>(i)) < threshold) {
       ++inliers;
       recalled += mask[i];
     }

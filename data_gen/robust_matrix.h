@@ -79,7 +79,9 @@ struct RobustTrialResult {
   double rotation_error_deg = 0.0;
   double direction_error_deg = 0.0;
   double scale_error_fraction = 0.0;  // | |t_est| / |t| - 1 | (canonical frames), 0 for central cameras
-  double recall = 0.0;                // true inliers in the final inlier set / true inliers
+  // Recalled / true inliers whose residual under the true pose is below the threshold (the others cannot be
+  // told from outliers by any estimator: see robust_matrix.cc).
+  double recall = 0.0;
   int false_inliers = 0;
   double time_ms = 0.0;               // wall time of EstimateRelativePoseRefined
   RobustTolerances tolerances;
