@@ -103,7 +103,7 @@ struct RefineResult {
   double rms_angular_error_deg = 0.0;  // sqrt(mean_i e_i^2), degrees, over the correspondences not rejected
   // Indices (into the input) of the correspondences the deletion test set aside, in the order they were.
   std::vector<int> rejected;
-  int num_iterations = 0;              // successful + unsuccessful Ceres steps
+  int num_iterations = 0;              // successful + unsuccessful Ceres steps, all rounds
   bool converged = false;              // Ceres reported CONVERGENCE
   std::string termination_type;        // ceres::TerminationTypeToString
   std::string message;                 // Ceres' summary message
@@ -117,7 +117,7 @@ struct RefineResult {
   // Wall-clock times, seconds.
   double setup_time_s = 0.0;       // validation, triangulation, problem construction
   double solve_time_s = 0.0;       // ceres::Solve, all rounds of the deletion test
-  double covariance_time_s = 0.0;  // Jacobian evaluation and Schur complement
+  double covariance_time_s = 0.0;  // Jacobian evaluations (each round of the deletion test), Schur complement
   double total_time_s = 0.0;
 };
 
