@@ -26,10 +26,10 @@ struct Cell {
   int trials;
 };
 
-// Trials per cell in CTest (ncsfm_bench --preset=robust_matrix runs 100, ~2 min on 2 cores): the first ones of the
+// Trials per cell in CTest (ncsfm_bench --preset=robust_matrix runs 100 of each, 89 s on 2 cores): the first of the
 // cell's 100. A cell of 100 trials passes with at most 1 failure, and so must its subset.
-constexpr int kTrialsN100 = 50;
-constexpr int kTrialsN1000 = 10;
+constexpr int kTrialsN100 = 100;
+constexpr int kTrialsN1000 = 20;
 constexpr int kMaxFailures = 1;
 // RANSAC's sample cap (the default).
 constexpr int kMaxIterations = 100000;
