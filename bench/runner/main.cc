@@ -34,9 +34,9 @@ DEFINE_string(preset, "quick",
               "quick (4 trials, RANSAC capped at 100 iterations: about 1 min of CPU per core on 2 cores), full "
               "(50 trials, wide sweeps, OpenGV's default cap of 1000 iterations: hours), robust (issue 5: the robust "
               "pipelines side by side, N = 100 and 1000 x 0% and 50% outliers at 1 px, 5 trials, 1 s of CPU per call: "
-              "a few minutes), robust_matrix (issue 5's robust test matrix, data_gen/robust_matrix.h: 8 families x N = 100, "
-              "1000 x 30%, 50% outliers x 100 trials of ncsfm's pipeline; --families (its names), --n, --outlier_ratio, "
-              "--trials, --ransac_max_iterations (default 100000) override) or none (flags only)");
+              "a few minutes), robust_matrix (issue 5's robust test matrix, data_gen/robust_matrix.h: 8 families x "
+              "N = 100, 1000 x 30%, 50% outliers x 100 trials of ncsfm's pipeline; --families (its names), --n, "
+              "--outlier_ratio, --trials, --ransac_max_iterations (default 100000) override) or none (flags only)");
 DEFINE_string(families, "all", "comma-separated families or 'all' (see --list)");
 DEFINE_string(methods, "all", "comma-separated methods or 'all' (see --list)");
 DEFINE_string(n, "30,100,300", "N values (correspondences) of the N sweep (preset)");
@@ -249,7 +249,8 @@ int RunRobustMatrixPreset(const std::string& command_line) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char header[256];
-  std::snprintf(header, sizeof(header), "%zu cells x %d trials on %d threads, wall time %.1f s, RANSAC cap %d samples\n\n",
+  std::snprintf(header, sizeof(header),
+                "%zu cells x %d trials on %d threads, wall time %.1f s, RANSAC cap %d samples\n\n",
                 cells.size(), config.trials, config.threads, seconds, config.ransac_max_iterations);
   const std::string md = "Command: `" + command_line + "`\n\n" + header + FormatRobustMatrix(cells);
   const std::filesystem::path out(FLAGS_out);

@@ -70,7 +70,8 @@ bool RunRobustMatrix(const RobustMatrixConfig& config, std::vector<RobustMatrixC
       times.push_back(o.result.time_ms);
     }
     if (c.trials == 0) {
-      *error = std::string(RobustFamilyName(c.family)) + ": no scene could be built: " + outcomes[k * config.trials].error;
+      *error = std::string(RobustFamilyName(c.family)) +
+               ": no scene could be built: " + outcomes[k * config.trials].error;
       return false;
     }
     c.mean_recall = recall_sum / c.trials;

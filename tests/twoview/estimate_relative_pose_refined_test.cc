@@ -65,7 +65,8 @@ TEST(RefineRelativePoseDeletionTest, SetsAsideTheMismatchThatFixesTheScale) {
   EXPECT_LT(trusting.angular_errors_rad[mismatch_index], 0.1 * M_PI / 180.0);
 
   RefineResult tested;
-  ASSERT_TRUE(RefineRelativePose(RefineOptions(), rays1, rays2, world.camera_class, world.cam2_from_cam1, &tested).ok());
+  ASSERT_TRUE(
+      RefineRelativePose(RefineOptions(), rays1, rays2, world.camera_class, world.cam2_from_cam1, &tested).ok());
   ASSERT_TRUE(tested.has_covariance);
   EXPECT_EQ(tested.rejected, std::vector<int>{mismatch_index});
   EXPECT_LT(TranslationChi2(tested, world.cam2_from_cam1), kChi2Dof3Q999);

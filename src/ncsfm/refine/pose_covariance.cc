@@ -54,7 +54,8 @@ bool ExtractBlock(const ceres::CRSMatrix& jacobian, int pose_size, int residuals
 
 // The common gold-standard block (4 residuals, a point fixed by its two rays: B of rank 3, one residual left):
 // N is the last column of B's Householder Q. Returns false (nothing written) if B is not clearly of rank 3.
-bool FullRankPointFastPath(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::Ref<const Eigen::VectorXd>& r,
+bool FullRankPointFastPath(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                           const Eigen::Ref<const Eigen::VectorXd>& r,
                            const Eigen::MatrixXd& s_pinv, double sigma_rad, CorrespondenceInfluence* out) {
   const Eigen::Matrix<double, 4, 3> b4 = b;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;

@@ -288,7 +288,8 @@ struct RefinementProblem {
 };
 
 void BuildProblem(const RefineOptions& options, CameraClass camera_class, const WorkingFrames& frames,
-                  double point_scale, const std::vector<int>& active, double* pose, std::vector<Eigen::Vector4d>* points,
+                  double point_scale, const std::vector<int>& active, double* pose,
+                  std::vector<Eigen::Vector4d>* points,
                   RefinementProblem* p) {
   const bool gold = options.mode == RefineMode::kGoldStandard;
   p->active = active;
