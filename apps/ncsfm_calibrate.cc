@@ -5,9 +5,10 @@
 //
 // Reads the correspondences (a ray file, format 1 of shared/RAYFILE.md, or pixel matches through camera
 // files: apps/calibrate_input.h), detects the camera class (or takes --camera_class), estimates the relative
-// pose robustly (LO-MSAC over the class's linear solver, then least squares on the inliers), refines it on the
+// pose robustly (LO-MSAC over small-sample hypotheses, then least squares on the inliers), refines it on the
 // inliers (Ceres: gold standard, pose + points, angular errors from each ray's origin, or pose-only Sampson
-// errors for large inlier sets, with its covariance), re-decides the inliers under the refined pose, and
+// errors for large inlier sets, with its covariance; correspondences the others contradict are set aside by
+// the deletion test), re-decides the inliers under the refined pose and refines again until they settle, and
 // writes RESULT.json atomically. The pose is cam2_from_cam1: X2 = R X1 + t.
 //
 // Large inputs: RANSAC runs on a seeded random subsample of --ransac_subsample correspondences (the class is
@@ -35,6 +36,7 @@
 #include "ncsfm/io/result_json.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/refine/refine_relative_pose.h"
+#include "ncsfm/twoview/estimate_relative_pose_refined.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 #include "ncsfm/util/random.h"
 
@@ -171,44 +173,42 @@ bool CheckFlags(std::vector<ncsfm::CameraClass>* classes, std::string* error) {
 }
 
 struct Refinement {
-  bool ok = false;
-  ncsfm::RefineResult result;
+  ncsfm::InlierRefinementReport report;
   std::string message;  // for the summary and the result file
 };
 
-// Refines `pose` (cam2_from_cam1, X2 = R X1 + t, local frames) on the rows with inlier_mask[i] set.
+// RefineRelativePoseOnInliers (twoview/estimate_relative_pose_refined.h): the deletion test sets aside
+// correspondences the others contradict, and (with RANSAC) the inliers are re-decided under the refined pose
+// and refined again until they settle. Gold standard, or Sampson for large inlier sets (--refine_mode).
 Refinement RefineOnInliers(const ncsfm::internal::CalibrationInput& data, const std::vector<char>& inlier_mask,
                            ncsfm::CameraClass camera_class, const ncsfm::Rigid3d& pose) {
-  std::vector<ncsfm::Ray> in1, in2;
   const int num_in = static_cast<int>(std::count(inlier_mask.begin(), inlier_mask.end(), 1));
-  in1.reserve(num_in);
-  in2.reserve(num_in);
-  for (size_t i = 0; i < inlier_mask.size(); ++i) {
-    if (!inlier_mask[i]) continue;
-    in1.push_back(data.rays1[i]);
-    in2.push_back(data.rays2[i]);
-  }
-  ncsfm::RefineOptions options;
+  ncsfm::InlierRefinementOptions options;
   const bool sampson =
       FLAGS_refine_mode == "sampson" || (FLAGS_refine_mode == "auto" && num_in > FLAGS_gold_standard_max_inliers);
-  options.mode = sampson ? ncsfm::RefineMode::kSampson : ncsfm::RefineMode::kGoldStandard;
-  // A soft loss keeps the few outliers that pass the threshold from pulling the pose.
-  options.loss = ncsfm::RobustLossType::kHuber;
-  options.loss_scale_rad = FLAGS_threshold_deg / kRadToDeg / 3.0;
+  options.refine.mode = sampson ? ncsfm::RefineMode::kSampson : ncsfm::RefineMode::kGoldStandard;
+  options.max_error = FLAGS_threshold_deg / kRadToDeg;
+  // Without RANSAC every correspondence is used: one refinement, no re-decided inliers.
+  if (!FLAGS_ransac) options.max_refinement_rounds = 1;
   Refinement r;
-  const ncsfm::Status status = ncsfm::RefineRelativePose(options, in1, in2, camera_class, pose, &r.result);
+  const ncsfm::Status status =
+      ncsfm::RefineRelativePoseOnInliers(options, data.rays1, data.rays2, camera_class, pose, inlier_mask, &r.report);
   const char* mode_name = sampson ? "Sampson" : "gold standard";
-  r.ok = status.ok();
-  if (!r.ok) {
-    r.message = "refinement failed, linear estimate kept: " + status.message();
+  if (!status.ok() || !r.report.refined) {
+    r.message = "refinement failed, linear estimate kept: " +
+                (status.ok() ? r.report.refine_status.message() : status.message());
     LOG(WARNING) << r.message;
     return r;
   }
-  const ncsfm::RefineResult& f = r.result;
+  const ncsfm::RefineResult& f = r.report.refinement;
   r.message = std::string("refined (") + f.termination_type + ", " + std::to_string(f.num_iterations) +
-              " iterations, " + mode_name + ", " + std::to_string(num_in) + " inliers)";
-  VLOG(1) << mode_name << " refinement on " << num_in << " inliers: " << f.termination_type << " after "
-          << f.num_iterations << " iterations, cost " << f.initial_cost << " -> " << f.final_cost << " rad^2, setup "
+              " iterations, " + mode_name + ", " + std::to_string(r.report.num_refinement_rounds) + " rounds, " +
+              std::to_string(r.report.num_inliers) + " inliers, " + std::to_string(r.report.rejected.size()) +
+              " set aside by the deletion test)";
+  if (!r.report.refine_status.ok()) r.message += "; a later refinement failed: " + r.report.refine_status.message();
+  VLOG(1) << mode_name << " refinement: " << r.report.num_refinement_rounds << " rounds, last on "
+          << r.report.num_inliers << " inliers: " << f.termination_type << " after " << f.num_iterations
+          << " iterations, cost " << f.initial_cost << " -> " << f.final_cost << " rad^2, setup "
           << 1e3 * f.setup_time_s << " ms, solve " << 1e3 * f.solve_time_s << " ms, covariance "
           << 1e3 * f.covariance_time_s << " ms"
           << (f.has_covariance ? std::string() : " (no covariance: " + f.covariance_message + ")");
@@ -398,13 +398,17 @@ int main(int argc, char** argv) {
     const auto refine_start = std::chrono::steady_clock::now();
     const Refinement refined = RefineOnInliers(data, inlier_mask, tv.camera_class, pose);
     refine_message = refined.message;
-    if (refined.ok) {
-      pose = refined.result.cam2_from_cam1;
-      unobservable |= refined.result.unobservable;
-      if (refined.result.has_covariance) covariance = refined.result.covariance.covariance;
-      // Inliers re-decided under the refined pose.
-      const int count = score(pose);
-      VLOG(1) << "inliers under the refined pose: " << count;
+    if (refined.report.refined) {
+      pose = refined.report.cam2_from_cam1;
+      unobservable |= refined.report.refinement.unobservable;
+      if (refined.report.refinement.has_covariance) covariance = refined.report.refinement.covariance.covariance;
+      errors_rad = refined.report.angular_errors_rad;
+      if (FLAGS_ransac) {
+        inlier_mask = refined.report.inlier_mask;  // re-decided under the refined pose
+      } else {
+        for (int i : refined.report.rejected) inlier_mask[i] = 0;  // all but those the deletion test set aside
+      }
+      VLOG(1) << "inliers under the refined pose: " << std::count(inlier_mask.begin(), inlier_mask.end(), 1);
     }
     refine_ms = MillisecondsSince(refine_start);
   }
