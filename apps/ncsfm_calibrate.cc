@@ -62,7 +62,7 @@ DEFINE_string(refine_mode, "auto",
               "Refinement cost: gold_standard (pose + one point per correspondence, angular errors from each ray's "
               "origin: maximum likelihood), sampson (pose only, first-order angular errors: as accurate to first "
               "order, several times faster and smaller), or auto (gold_standard up to --gold_standard_max_inliers "
-              "inliers, sampson beyond).");
+              "inliers, sampson beyond: there one refinement, without the deletion test or inlier rounds).");
 DEFINE_int32(gold_standard_max_inliers, 100000, "With --refine_mode=auto: the largest inlier count refined by the "
              "gold standard.");
 DEFINE_double(threshold_deg, 0.25,
@@ -190,6 +190,14 @@ Refinement RefineOnInliers(const ncsfm::internal::CalibrationInput& data, const 
   options.max_error = FLAGS_threshold_deg / kRadToDeg;
   // Without RANSAC every correspondence is used: one refinement, no re-decided inliers.
   if (!FLAGS_ransac) options.max_refinement_rounds = 1;
+  // Large inlier sets (the Sampson path of auto): one refinement without the deletion test. With more than
+  // --gold_standard_max_inliers correspondences no single one carries a noticeable share of the information,
+  // while each rejection and each inlier round costs a full re-solve (measured at 10^6 rows, 30% outliers:
+  // 3 rounds and 11 rejections took 77 s of the 79 s run).
+  if (sampson && FLAGS_refine_mode == "auto") {
+    options.max_refinement_rounds = 1;
+    options.refine.deletion_test_alpha = 0.0;
+  }
   Refinement r;
   const ncsfm::Status status =
       ncsfm::RefineRelativePoseOnInliers(options, data.rays1, data.rays2, camera_class, pose, inlier_mask, &r.report);
@@ -206,8 +214,8 @@ Refinement RefineOnInliers(const ncsfm::internal::CalibrationInput& data, const 
               std::to_string(r.report.num_inliers) + " inliers, " + std::to_string(r.report.rejected.size()) +
               " set aside by the deletion test)";
   if (!r.report.refine_status.ok()) r.message += "; a later refinement failed: " + r.report.refine_status.message();
-  VLOG(1) << mode_name << " refinement: " << r.report.num_refinement_rounds << " rounds, last on "
-          << r.report.num_inliers << " inliers: " << f.termination_type << " after " << f.num_iterations
+  VLOG(1) << mode_name << " refinement on " << r.report.num_inliers << " inliers (last of "
+          << r.report.num_refinement_rounds << " rounds): " << f.termination_type << " after " << f.num_iterations
           << " iterations, cost " << f.initial_cost << " -> " << f.final_cost << " rad^2, setup "
           << 1e3 * f.setup_time_s << " ms, solve " << 1e3 * f.solve_time_s << " ms, covariance "
           << 1e3 * f.covariance_time_s << " ms"
