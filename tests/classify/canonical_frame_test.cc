@@ -152,6 +152,25 @@ TEST(CanonicalFrame, XSlitWithNearlyMeetingSlitsStaysOrthonormal) {
   }
 }
 
+// Regression (tests/twoview/degenerate_catalogue_test.cc, scale 1e-9): the "slits meet" cut had an absolute
+// length in it (1e-9 * (1 + |pA| + |pB|)), so an x-slit whose slits were 1e-9 apart was rejected and the
+// classifier fell back to axial or non-central. The frame of a scaled x-slit is the scaled frame.
+TEST(CanonicalFrame, XSlitFrameDoesNotDependOnTheUnitOfLength) {
+  constexpr double kRelativeTol = 1e-12;
+  const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0, 0.2, 1));
+  const PluckerLine b = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.1, 0.9, 0.4), Eigen::Vector3d(1, 0.1, 0.5));
+  CanonicalFrame unit;
+  ASSERT_TRUE(CanonicalFrameXSlit(a, b, &unit));
+  for (double scale : {1e-12, 1e-9, 1e-6, 1e6, 1e9}) {
+    const PluckerLine sa(a.direction(), scale * a.moment()), sb(b.direction(), scale * b.moment());
+    CanonicalFrame f;
+    ASSERT_TRUE(CanonicalFrameXSlit(sa, sb, &f)) << "scale " << scale;
+    EXPECT_NEAR(f.y / scale, unit.y, kRelativeTol * unit.y) << "scale " << scale;
+    EXPECT_NEAR(f.w / scale, unit.w, kRelativeTol * std::abs(unit.w)) << "scale " << scale;
+    EXPECT_LT((f.canonical_from_local.rotation - unit.canonical_from_local.rotation).norm(), kRelativeTol);
+  }
+}
+
 TEST(CanonicalFrame, RejectsGeometryOfNoClass) {
   CanonicalFrame f;
   const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 1));

@@ -1,3 +1,4 @@
 ncsfm_add_test(NAME estimate_relative_pose SRCS estimate_relative_pose_test.cc LINK_LIBS ncsfm_twoview ncsfm_testing)
 ncsfm_add_test(NAME estimate_relative_pose_robust SRCS estimate_relative_pose_robust_test.cc
   LINK_LIBS ncsfm_twoview ncsfm_testing)
+ncsfm_add_test(NAME degenerate_catalogue SRCS degenerate_catalogue_test.cc LINK_LIBS ncsfm_twoview ncsfm_testing)

@@ -83,8 +83,9 @@ bool CanonicalFrameXSlit(const PluckerLine& slit_a, const PluckerLine& slit_b, C
   Eigen::Vector3d perpendicular = pb - pa;
   perpendicular -= perpendicular.dot(z) * z;
   const double y_len = perpendicular.norm();
-  const double scale = 1.0 + pa.norm() + pb.norm();
-  if (y_len <= 1e-9 * scale) return false;  // the slits meet
+  // The slits meet if their distance is round-off of the feet, so the test is relative to the feet's
+  // size only (no absolute length: slits 1e-9 apart in slits 1e-9 from the origin are a valid x-slit).
+  if (!(y_len > 1e-9 * (pa.norm() + pb.norm()))) return false;
   const Eigen::Vector3d y = perpendicular / y_len;
   const Eigen::Vector3d x = y.cross(z);
   const Eigen::Matrix3d r = RowsToRotation(x, y, z);

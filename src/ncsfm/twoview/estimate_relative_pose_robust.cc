@@ -40,13 +40,26 @@ Status EstimateRelativePoseRobust(const RobustRelativePoseOptions& options, cons
 
   const CanonicalFrame& f1 = tv.classification1.frame;
   const CanonicalFrame& f2 = tv.classification2.frame;
+  LinearRelativePoseOptions linear;
+  linear.xslit_parameters_known = options.two_view.xslit_parameters_known;
+  // If the linear system of ALL correspondences is degenerate, so is every sample's (a subset's null
+  // space contains the whole set's), and RANSAC could only spend max_iterations to fail without saying
+  // why: report the degeneracy at once.
+  {
+    ReducedEssential all_essential;
+    std::vector<RelativePoseCandidate> all_candidates;
+    const Status all = LinearRelativePoseInCanonicalFrames(tv.camera_class, linear, lines1, lines2, f1, f2,
+                                                           &all_essential, &all_candidates);
+    if (all.code() == StatusCode::kDegenerate) {
+      return fail(Status(StatusCode::kDegenerate, "all " + std::to_string(lines1.size()) + " correspondences: " +
+                                                      all.message()));
+    }
+  }
   std::vector<Ray> can1, can2;
   can1.reserve(rays1.size());
   can2.reserve(rays2.size());
   for (const Ray& r : rays1) can1.push_back(r.Transformed(f1.canonical_from_local));
   for (const Ray& r : rays2) can2.push_back(r.Transformed(f2.canonical_from_local));
-  LinearRelativePoseOptions linear;
-  linear.xslit_parameters_known = options.two_view.xslit_parameters_known;
   const RelativePoseEstimator estimator(tv.camera_class, linear, f1, f2, can1, can2);
   const RansacReport<Rigid3d> ransac = LoMsac<RelativePoseEstimator>(options.ransac, estimator).Estimate();
   report->num_trials = ransac.num_trials;

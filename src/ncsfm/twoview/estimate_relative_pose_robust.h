@@ -17,6 +17,10 @@ namespace ncsfm {
 //
 // Pose convention: cam2_from_cam1, X2 = R X1 + t, in the caller's local frames.
 //
+// Degenerate data: the class's linear solver first runs on ALL correspondences; if it reports
+// kDegenerate (e.g. central rays forced to non-central, coplanar rays, pure rotation of a central camera),
+// that status is returned without sampling, since every sample's system is then degenerate too.
+//
 // Limits (measured in tests/twoview): samples have the class's minimal LINEAR size (17 for
 // non-central ... 4 for orthographic), so high outlier ratios are only practical for the small
 // classes: at 50% outliers a 17-ray sample is clean once in 130,000 draws. max_iterations bounds the
