@@ -19,9 +19,11 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/pose/pose_from_central_essential.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/twoview/estimate_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
+#include "degenerate_scenes.h"
 
 namespace ncsfm {
 namespace {
@@ -36,11 +38,8 @@ constexpr double kMaxTranslationErrorPerDepth = 1e-5;
 constexpr int kRobustMaxIterations = 2000;
 constexpr double kMaxSecondsPerCall = 5.0;
 
-struct Case {
-  std::string name;
-  std::vector<Ray> rays1, rays2;
-  Rigid3d truth;            // cam2_from_cam1 in the local frames
-  double scene_depth = 1.0; // typical distance of the scene points, for t = 0
+struct Case : testing_util::DegenerateScene {
+  explicit Case(const testing_util::DegenerateScene& scene) : DegenerateScene(scene) {}
   RelativePoseOptions options;
   // Failure codes allowed, and a phrase the failure message must contain (any of them).
   std::vector<StatusCode> allowed_failures;
@@ -51,13 +50,26 @@ struct Case {
 // What a returned pose must satisfy, for the observable components of its class.
 void ExpectCloseToTruth(const Case& c, const RelativePoseCandidate& best, const RelativePoseReport& report,
                         const std::string& who) {
-  const CameraClass cls = report.camera_class;
   const Rigid3d& est = best.cam2_from_cam1;
-  const double rot_deg = RotationAngleBetween(est.rotation, c.truth.rotation) * kRadToDeg;
-  const bool central_infinite = cls == CameraClass::kCentralInfinite;
-  if (!central_infinite && !(best.unobservable & kRotationAboutInfiniteAxis)) {
-    EXPECT_LT(rot_deg, kMaxRotationErrorDeg) << who << ": OK with a wrong rotation";
+  const CanonicalFrame& f1 = report.classification1.frame;
+  const CanonicalFrame& f2 = report.classification2.frame;
+  if (report.camera_class == CameraClass::kCentralInfinite) {
+    // Orthographic: only (alpha, gamma, t_perp) are observable, up to the depth-reversal mirror
+    // (alpha + pi, gamma + pi, -t_perp); compared in the canonical frames.
+    CentralInfiniteObservables o_est, o_true;
+    ASSERT_TRUE(CentralInfiniteObservablesFromPose(CanonicalPoseFromLocal(est, f1, f2), &o_est)) << who;
+    ASSERT_TRUE(CentralInfiniteObservablesFromPose(CanonicalPoseFromLocal(c.truth, f1, f2), &o_true)) << who;
+    auto wrap = [](double a) { return std::abs(std::remainder(a, 2.0 * M_PI)); };
+    const double same = std::max(wrap(o_est.alpha - o_true.alpha), wrap(o_est.gamma - o_true.gamma));
+    const double mirror = std::max(wrap(o_est.alpha - o_true.alpha - M_PI), wrap(o_est.gamma - o_true.gamma - M_PI));
+    EXPECT_LT(std::min(same, mirror) * kRadToDeg, kMaxRotationErrorDeg) << who << ": OK with wrong alpha, gamma";
+    const double t_perp_error =
+        same <= mirror ? std::abs(o_est.t_perp - o_true.t_perp) : std::abs(o_est.t_perp + o_true.t_perp);
+    EXPECT_LT(t_perp_error, kMaxRelativeTranslationError * c.truth.translation.norm()) << who << ": wrong t_perp";
+    return;
   }
+  EXPECT_LT(RotationAngleBetween(est.rotation, c.truth.rotation) * kRadToDeg, kMaxRotationErrorDeg)
+      << who << ": OK with a wrong rotation";
   const double t_norm = c.truth.translation.norm();
   if (t_norm == 0.0) {
     // Pure rotation: the only correct translation is (close to) zero; a unit-norm "direction" is wrong.
@@ -68,15 +80,13 @@ void ExpectCloseToTruth(const Case& c, const RelativePoseCandidate& best, const 
   if (best.unobservable & kTranslationScale) {
     // Only the direction is observed, and only in the canonical frames (centre at the origin): in local
     // frames the unit translation is mixed with the centres' offsets.
-    const CanonicalFrame& f1 = report.classification1.frame;
-    const CanonicalFrame& f2 = report.classification2.frame;
     EXPECT_LT(AngleBetweenVectors(CanonicalPoseFromLocal(est, f1, f2).translation,
                                   CanonicalPoseFromLocal(c.truth, f1, f2).translation),
               kMaxRotationErrorDeg / kRadToDeg)
         << who << ": OK with a wrong translation direction";
     return;
   }
-  if (best.unobservable & (kTranslationAlongAxis | kTranslationTransverse)) return;  // compared in the cases
+  if (best.unobservable & kTranslationAlongAxis) return;  // compared in CoincidentAxes
   EXPECT_LT((est.translation - c.truth.translation).norm(), kMaxRelativeTranslationError * t_norm)
       << who << ": OK with t = " << est.translation.transpose() << ", truth " << c.truth.translation.transpose();
 }
@@ -138,173 +148,117 @@ bool RunCase(const Case& c) {
 
 const std::vector<StatusCode> kDegenerateCodes = {StatusCode::kDegenerate, StatusCode::kNoSolution};
 
-Case FromScene(const std::string& name, const SyntheticScene& scene) {
-  Case c;
-  c.name = name;
-  c.rays1 = scene.rays1;
-  c.rays2 = scene.rays2;
-  c.truth = scene.cam2_from_cam1;
-  double depth = 0.0;
-  for (const Eigen::Vector3d& p : scene.points1) depth += p.norm() / scene.points1.size();
-  c.scene_depth = depth;
-  return c;
-}
 
 // ---------------------------------------------------------------------------------------------------------
-// All rays identical: one line, seen N times in each view. Nothing is determined.
 
+using testing_util::CoincidentAxesScene;
+using testing_util::CoplanarRaysScene;
+using testing_util::FewCorrespondencesScene;
+using testing_util::IdenticalRaysScene;
+using testing_util::PureRotationScene;
+using testing_util::ScaledScene;
+using testing_util::ThroughOnePointScene;
+
+// All rays identical: one line, seen 40 times in each view. Nothing is determined.
 TEST(DegenerateCatalogue, AllRaysIdentical) {
   for (bool forced : {false, true}) {
-    Case c;
-    c.name = std::string("all rays identical") + (forced ? ", forced non-central" : "");
-    const Ray r1(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(0.2, 0.1, 1.0).normalized());
-    const Ray r2(Eigen::Vector3d(-0.4, 0.0, 0.1), Eigen::Vector3d(-0.1, 0.3, 1.0).normalized());
-    c.rays1.assign(40, r1);
-    c.rays2.assign(40, r2);
-    if (forced) c.options.camera_class = CameraClass::kNonCentral;
+    Case c(IdenticalRaysScene(40));
+    if (forced) {
+      c.name += ", forced non-central";
+      c.options.camera_class = CameraClass::kNonCentral;
+    }
     c.must_fail = true;
     c.allowed_failures = kDegenerateCodes;
-    c.failure_phrases = {"one line", "degenerate", "null space"};
+    c.failure_phrases = {"one line", "null space"};
     RunCase(c);
   }
 }
 
 // All rays through one point (a central camera), but the class forced to non-central: the 6x6 system
-// has a null space of dimension > 1 (MATH.md §3), and |t| is not observable.
+// has a null space of dimension 10 (MATH.md §3), and |t| is not observable.
 TEST(DegenerateCatalogue, ThroughOnePointForcedNonCentral) {
   for (int seed = 0; seed < 3; ++seed) {
-    SyntheticSceneOptions o;
-    o.camera_class = CameraClass::kCentralFinite;
-    o.num_correspondences = 60;
-    o.random_local_frames = true;
-    o.seed = 100 + seed;
-    Case c = FromScene("through one point, forced non-central, seed " + std::to_string(seed), MakeSyntheticScene(o));
+    Case c(ThroughOnePointScene(60, seed));
+    c.name += ", forced non-central";
     c.options.camera_class = CameraClass::kNonCentral;
     c.must_fail = true;  // the non-central pose includes |t|, which central rays do not observe
     c.allowed_failures = kDegenerateCodes;
-    c.failure_phrases = {"degenerate", "null space"};
+    c.failure_phrases = {"null space of dimension 10"};
     RunCase(c);
   }
 }
 
-// Coplanar rays (an epipolar-plane image): every ray of both views lies in the plane z = 0 and the
-// motion keeps that plane. Any two coplanar lines meet, so every pair satisfies the epipolar constraint
-// under any motion mapping the plane to itself: the pose is not determined.
+// Coplanar rays (EPI), detected and forced to non-central, with origins spread in the plane or at one point.
 TEST(DegenerateCatalogue, CoplanarRaysEpi) {
   for (bool central : {false, true}) {
     for (bool forced : {false, true}) {
-      Random rng(7 + central);
-      const double angle = 0.4;
-      const Rigid3d truth(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-                          Eigen::Vector3d(0.7, -0.3, 0.0));
-      Case c;
-      c.name = std::string("coplanar rays (EPI), ") + (central ? "central" : "non-central") +
-               (forced ? ", forced non-central" : "");
-      c.truth = truth;
-      for (int i = 0; i < 50; ++i) {
-        const Eigen::Vector3d point(rng.Uniform(-3.0, 3.0), rng.Uniform(4.0, 9.0), 0.0);
-        const Eigen::Vector3d o1 = central ? Eigen::Vector3d::Zero()
-                                           : Eigen::Vector3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), 0.0);
-        const Eigen::Vector3d o2 = central ? Eigen::Vector3d::Zero()
-                                           : Eigen::Vector3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), 0.0);
-        const Eigen::Vector3d point2 = truth * point;
-        c.rays1.emplace_back(o1, (point - o1).normalized());
-        c.rays2.emplace_back(o2, (point2 - o2).normalized());
+      Case c(CoplanarRaysScene(central, 50, /*seed=*/0));
+      if (forced) {
+        c.name += ", forced non-central";
+        c.options.camera_class = CameraClass::kNonCentral;
       }
-      if (forced) c.options.camera_class = CameraClass::kNonCentral;
       c.must_fail = true;
       c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"plane", "degenerate", "null space"};
+      c.failure_phrases = {"one plane", "null space"};
       RunCase(c);
     }
   }
 }
 
-// Pure rotation (t = 0). Non-central: E = 0 but R is still determined by the 6x6 matrix, so a correct
-// pose (R, t = 0) or a degenerate status. Central: E = 0 leaves the translation direction undefined, so
-// a pose with a unit "direction" is wrong; rotation-only output is not part of the API: a status.
+// Pure rotation (t = 0). Non-central and axial: E = 0 but R is still determined by the reduced matrix,
+// so a correct pose (R, t = 0) or a degenerate status. Central: E = 0 leaves the translation direction
+// undefined, so a pose with a unit "direction" would be wrong: a status.
 TEST(DegenerateCatalogue, PureRotation) {
   for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite, CameraClass::kCentralFinite}) {
     for (int seed = 0; seed < 3; ++seed) {
-      SyntheticSceneOptions o;
-      o.camera_class = cls;
-      o.num_correspondences = 80;
-      o.pure_rotation = true;  // t = 0 in the canonical frame, which is the local one here
-      o.min_rotation_rad = 0.2;
-      o.max_rotation_rad = 1.0;
-      o.seed = 200 + seed;
-      Case c = FromScene(std::string("pure rotation, ") + CameraClassName(cls) + ", seed " + std::to_string(seed),
-                         MakeSyntheticScene(o));
-      ASSERT_LT(c.truth.translation.norm(), 1e-12);
+      Case c(PureRotationScene(cls, 80, seed));
+      ASSERT_EQ(c.truth.translation.norm(), 0.0);
       c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"pure rotation", "degenerate", "null space"};
-      RunCase(c);
+      c.failure_phrases = {"no translation", "null space"};
+      const bool ok = RunCase(c);
+      if (cls == CameraClass::kCentralFinite) {
+        EXPECT_FALSE(ok) << c.name;
+      }
     }
   }
 }
 
-// Coincident axes: an axial camera moved along and about its own axis. The shift along the axis is
-// unobservable (kTranslationAlongAxis); R and the transverse translation (zero) are.
+// Coincident axes: the shift along the axis is unobservable (kTranslationAlongAxis); R and the transverse
+// translation (zero) are observable and must be right.
 TEST(DegenerateCatalogue, CoincidentAxes) {
   for (int seed = 0; seed < 3; ++seed) {
-    Random rng(300 + seed);
-    const SyntheticCamera camera = SyntheticCamera::Random(CameraClass::kAxialFinite, &rng);
-    // Canonical frames: the axis is the z axis in both views.
-    const Rigid3d truth(Eigen::AngleAxisd(rng.Uniform(0.3, 2.5), Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-                        Eigen::Vector3d(0.0, 0.0, rng.Uniform(0.3, 1.0)));
-    Case c;
-    c.name = "coincident axes, seed " + std::to_string(seed);
-    c.truth = truth;
-    c.scene_depth = 6.0;
-    while (c.rays1.size() < 60) {
-      const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
-      Ray r1, r2;
-      if (!camera.RayThrough(point, nullptr, &rng, &r1) || !camera.RayThrough(truth * point, nullptr, &rng, &r2)) {
-        continue;
-      }
-      c.rays1.push_back(r1);
-      c.rays2.push_back(r2);
-    }
+    Case c(CoincidentAxesScene(60, seed));
     c.allowed_failures = kDegenerateCodes;
-    c.failure_phrases = {"axis", "degenerate", "null space"};
+    c.failure_phrases = {"axis", "null space"};
     RelativePoseReport report;
     const Status s = EstimateRelativePose(c.options, c.rays1, c.rays2, &report);
     if (s.ok()) {
-      // The along-axis shift must be flagged, and what is observable must be right.
       const RelativePoseCandidate& best = *report.best();
       EXPECT_TRUE(best.unobservable & kTranslationAlongAxis) << c.name << ": along-axis shift not flagged";
-      EXPECT_LT(RotationAngleBetween(best.cam2_from_cam1.rotation, truth.rotation) * kRadToDeg, kMaxRotationErrorDeg)
+      EXPECT_LT(RotationAngleBetween(best.cam2_from_cam1.rotation, c.truth.rotation) * kRadToDeg,
+                kMaxRotationErrorDeg)
           << c.name;
       const Eigen::Vector3d axis = report.classification1.frame.canonical_from_local.rotation.row(2).transpose();
-      const Eigen::Vector3d dt = best.cam2_from_cam1.translation - truth.translation;
-      EXPECT_LT((dt - dt.dot(axis) * axis).norm(), kMaxRelativeTranslationError * truth.translation.norm())
+      const Eigen::Vector3d dt = best.cam2_from_cam1.translation - c.truth.translation;
+      EXPECT_LT((dt - dt.dot(axis) * axis).norm(), kMaxRelativeTranslationError * c.truth.translation.norm())
           << c.name << ": transverse translation wrong";
     }
     RunCase(c);
   }
 }
 
-// Fewer than the minimal number of correspondences, for every class, detected and forced.
+// Fewer than the minimal number of correspondences (0, 1, minimal - 1), for every class, detected and forced.
 TEST(DegenerateCatalogue, FewerThanMinimal) {
   for (CameraClass cls : kAllCameraClasses) {
     for (bool forced : {false, true}) {
       for (int n : {0, 1, MinimalCorrespondences(cls) - 1}) {
-        if (n < 0) continue;
-        SyntheticSceneOptions o;
-        o.camera_class = cls;
-        o.num_correspondences = std::max(n, 1);
-        o.seed = 400;
-        const SyntheticScene scene = MakeSyntheticScene(o);
-        Case c = FromScene(std::string("fewer than minimal, ") + CameraClassName(cls) + (forced ? " (forced)" : "") +
-                               ", n = " + std::to_string(n),
-                           scene);
-        c.rays1.resize(n);
-        c.rays2.resize(n);
+        Case c(FewCorrespondencesScene(cls, n));
+        c.name = "fewer than minimal, " + c.name + (forced ? " (forced)" : "");
         if (forced) c.options.camera_class = cls;
         c.must_fail = true;
-        // Detection sees too few rays itself (underdetermined), or a very small set it calls degenerate.
-        c.allowed_failures = {StatusCode::kUnderdetermined, StatusCode::kDegenerate};
-        c.failure_phrases = {"too few", "degenerate"};
+        // Detection needs ClassifyOptions::min_num_rays (8) rays itself; then the class's minimal count.
+        c.allowed_failures = {StatusCode::kUnderdetermined};
+        c.failure_phrases = {"too few"};
         RunCase(c);
       }
     }
@@ -312,29 +266,16 @@ TEST(DegenerateCatalogue, FewerThanMinimal) {
 }
 
 // The whole scene (ray origins, points, translation) scaled by 1e9 and by 1e-9: rotations are
-// unchanged, translations scale; nothing may over- or underflow into a wrong pose.
+// unchanged, translations scale; nothing may over- or underflow into a wrong pose or a wrong class.
 TEST(DegenerateCatalogue, ExtremeScales) {
   for (double scale : {1e9, 1e-9}) {
     for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite, CameraClass::kXSlitFiniteFinite,
                             CameraClass::kCentralFinite, CameraClass::kCentralInfinite}) {
-      SyntheticSceneOptions o;
-      o.camera_class = cls;
-      o.num_correspondences = 3 * MinimalCorrespondences(cls) + 10;
-      o.random_local_frames = true;
-      o.seed = 500;
-      SyntheticScene scene = MakeSyntheticScene(o);
-      for (Ray& r : scene.rays1) r.origin *= scale;
-      for (Ray& r : scene.rays2) r.origin *= scale;
-      for (Eigen::Vector3d& p : scene.points1) p *= scale;
-      scene.cam2_from_cam1.translation *= scale;
-      char tag[32];
-      std::snprintf(tag, sizeof(tag), "%g", scale);
-      Case c = FromScene(std::string("scale ") + tag + ", " + CameraClassName(cls), scene);
+      Case c(ScaledScene(cls, scale, 3 * MinimalCorrespondences(cls) + 10));
       c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"degenerate", "null space", "scale"};
-      const bool ok = RunCase(c);
+      c.failure_phrases = {"null space"};
       // These scenes are well posed: the scale alone must not make them fail.
-      EXPECT_TRUE(ok) << c.name;
+      EXPECT_TRUE(RunCase(c)) << c.name;
     }
   }
 }
