@@ -21,6 +21,7 @@ ncsfm_add_fuzzer(NAME ray_file SRCS ray_file_fuzzer.cc LINK_LIBS ncsfm_io)
 ncsfm_add_fuzzer(NAME match_file SRCS match_file_fuzzer.cc LINK_LIBS ncsfm_io)
 ncsfm_add_fuzzer(NAME result_json SRCS result_json_fuzzer.cc LINK_LIBS ncsfm_io)
 ncsfm_add_fuzzer(NAME classify_rays SRCS classify_rays_fuzzer.cc LINK_LIBS ncsfm_classify)
+ncsfm_add_fuzzer(NAME camera_file SRCS camera_file_fuzzer.cc LINK_LIBS ncsfm_camera nlohmann_json::nlohmann_json)
 # The two-view entry point: only once its implementation (the ncsfm_twoview library) is in the tree.
 if(TARGET ncsfm_twoview)
   ncsfm_add_fuzzer(NAME estimate_relative_pose SRCS estimate_relative_pose_fuzzer.cc LINK_LIBS ncsfm_twoview)

@@ -219,6 +219,17 @@ TEST(EstimateRelativePose, BadInputGivesClearErrors) {
   s = EstimateRelativePose(RelativePoseOptions(), scene.rays1, bad, &report);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("view 2, correspondence 3: zero direction"), std::string::npos) << s.message();
+  // Regression (fuzz/estimate_relative_pose): directions that cannot be normalised, as the ray-file reader
+  // rejects them; |d| ~ 1e300 used to pass and reach the solvers as lines of infinite norm.
+  bad = scene.rays1;
+  bad[5].direction = Eigen::Vector3d(1e300, -2e300, 1e299);
+  s = EstimateRelativePose(RelativePoseOptions(), bad, scene.rays2, &report);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("view 1, correspondence 5: direction too long"), std::string::npos) << s.message();
+  bad[5].direction = Eigen::Vector3d(1e-170, 0.0, -1e-170);
+  s = EstimateRelativePose(RelativePoseOptions(), bad, scene.rays2, &report);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("view 1, correspondence 5: direction too short"), std::string::npos) << s.message();
 }
 
 TEST(EstimateRelativePose, DifferentClassesPerViewAreRefusedClearly) {

@@ -22,9 +22,16 @@ Status ValidateRays(const std::vector<Ray>& rays, int view) {
       return Status(StatusCode::kInvalidArgument,
                     "view " + std::to_string(view) + ", correspondence " + std::to_string(i) + ": non-finite coordinate");
     }
-    if (r.direction.squaredNorm() == 0.0) {
+    // As the ray-file reader (io/ray_file.h): a direction must be normalisable, i.e. its squared length
+    // neither underflows nor overflows (found by fuzz/estimate_relative_pose: |d| ~ 1e300 passed and
+    // reached the solvers as lines with infinite norms).
+    const double squared_norm = r.direction.squaredNorm();
+    if (!(squared_norm > 0.0) || !std::isfinite(squared_norm)) {
+      const std::string what = r.direction.isZero(0.0) ? "zero direction"
+                               : squared_norm == 0.0   ? "direction too short to normalise (squared length underflows)"
+                                                       : "direction too long to normalise (squared length overflows)";
       return Status(StatusCode::kInvalidArgument,
-                    "view " + std::to_string(view) + ", correspondence " + std::to_string(i) + ": zero direction");
+                    "view " + std::to_string(view) + ", correspondence " + std::to_string(i) + ": " + what);
     }
   }
   return Status::Ok();
