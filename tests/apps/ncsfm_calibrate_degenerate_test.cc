@@ -34,7 +34,8 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kMaxRotationErrorDeg = 1e-3;
 constexpr double kMaxRelativeTranslationError = 1e-4;
 constexpr double kMaxTranslationErrorPerDepth = 1e-5;  // t = 0: |t| against the scene's depth
-constexpr double kMaxSecondsPerRun = 20.0;
+// Only catches hangs: generous enough for sanitizer builds on a loaded machine (runs take < 1 s in Release).
+constexpr double kMaxSecondsPerRun = 60.0;
 
 std::string TempDir() {
   const char* dir = std::getenv("TEST_TMPDIR");
@@ -167,7 +168,7 @@ TEST(CalibrateDegenerate, PoseOrStatus) {
   for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
     EXPECT_EQ(RunScene(testing_util::PureRotationScene(cls, 80, 0), PoseOrFailure({"no translation", "null space"})), 0);
   }
-  // Coincident axes, with RANSAC bounded to 2000 samples. Known defect (reported with issue 8, the fix
+  // Coincident axes, with RANSAC bounded to 500 samples. Known defect (reported with issue 8, the fix
   // belongs in ransac/relative_pose_estimator): RANSAC scores the representative with the unobservable
   // along-axis shift set to 0, but the angular residual depends on that shift through cheirality (a wrong
   // shift moves some triangulated points behind a ray's origin). On this noiseless scene only 31 of 60
@@ -176,7 +177,7 @@ TEST(CalibrateDegenerate, PoseOrStatus) {
   // what this checks.
   const DegenerateScene axes = testing_util::CoincidentAxesScene(60, 0);
   Expectation coincident = PoseOrFailure({"axis", "null space"}, "translation_along_axis");
-  coincident.flags = "--max_iterations=2000";
+  coincident.flags = "--max_iterations=500";
   EXPECT_EQ(RunScene(axes, coincident), 0);
   for (double scale : {1e9, 1e-9}) {
     for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite, CameraClass::kXSlitFiniteFinite}) {

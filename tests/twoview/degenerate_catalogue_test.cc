@@ -34,9 +34,10 @@ constexpr double kMaxRotationErrorDeg = 1e-3;
 constexpr double kMaxRelativeTranslationError = 1e-4;
 // For t = 0 the translation error is measured against the scene's size (depth of the points).
 constexpr double kMaxTranslationErrorPerDepth = 1e-5;
-// Every call below is small; the robust one is bounded by max_iterations.
+// The robust calls' work is bounded by max_iterations (checked); the wall-clock bound only catches hangs,
+// generous enough for sanitizer builds on a loaded machine (a call takes < 1 s in Release).
 constexpr int kRobustMaxIterations = 2000;
-constexpr double kMaxSecondsPerCall = 5.0;
+constexpr double kMaxSecondsPerCall = 60.0;
 
 struct Case : testing_util::DegenerateScene {
   explicit Case(const testing_util::DegenerateScene& scene) : DegenerateScene(scene) {}
@@ -130,6 +131,7 @@ bool RunCase(const Case& c) {
   const auto robust_start = std::chrono::steady_clock::now();
   const Status rs = EstimateRelativePoseRobust(robust, c.rays1, c.rays2, &robust_report);
   EXPECT_LT(SecondsSince(robust_start), kMaxSecondsPerCall) << c.name;
+  EXPECT_LE(robust_report.num_trials, kRobustMaxIterations) << c.name;
   const std::string robust_who = c.name + " (robust)";
   std::printf("%s: %s\n", robust_who.c_str(), rs.ToString().c_str());
   if (rs.ok()) {
