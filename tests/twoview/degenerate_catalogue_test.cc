@@ -43,7 +43,7 @@ struct Case : testing_util::DegenerateScene {
   explicit Case(const testing_util::DegenerateScene& scene) : DegenerateScene(scene) {}
   RelativePoseOptions options;
   // Failure codes allowed, and a phrase the failure message must contain (any of them).
-  std::vector<StatusCode> allowed_failures;
+  std::vector<StatusCode> allowed_failures = {StatusCode::kDegenerate, StatusCode::kNoSolution};
   std::vector<std::string> failure_phrases;
   bool must_fail = false;   // no pose is defined at all (e.g. all rays identical)
 };
@@ -148,9 +148,6 @@ bool RunCase(const Case& c) {
   return s.ok();
 }
 
-const std::vector<StatusCode> kDegenerateCodes = {StatusCode::kDegenerate, StatusCode::kNoSolution};
-
-
 // ---------------------------------------------------------------------------------------------------------
 
 using testing_util::CoincidentAxesScene;
@@ -170,7 +167,6 @@ TEST(DegenerateCatalogue, AllRaysIdentical) {
       c.options.camera_class = CameraClass::kNonCentral;
     }
     c.must_fail = true;
-    c.allowed_failures = kDegenerateCodes;
     c.failure_phrases = {"one line", "null space"};
     RunCase(c);
   }
@@ -184,7 +180,6 @@ TEST(DegenerateCatalogue, ThroughOnePointForcedNonCentral) {
     c.name += ", forced non-central";
     c.options.camera_class = CameraClass::kNonCentral;
     c.must_fail = true;  // the non-central pose includes |t|, which central rays do not observe
-    c.allowed_failures = kDegenerateCodes;
     c.failure_phrases = {"null space of dimension 10"};
     RunCase(c);
   }
@@ -200,8 +195,7 @@ TEST(DegenerateCatalogue, CoplanarRaysEpi) {
         c.options.camera_class = CameraClass::kNonCentral;
       }
       c.must_fail = true;
-      c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"one plane", "null space"};
+        c.failure_phrases = {"one plane", "null space"};
       RunCase(c);
     }
   }
@@ -215,8 +209,7 @@ TEST(DegenerateCatalogue, PureRotation) {
     for (int seed = 0; seed < 3; ++seed) {
       Case c(PureRotationScene(cls, 80, seed));
       ASSERT_EQ(c.truth.translation.norm(), 0.0);
-      c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"no translation", "null space"};
+        c.failure_phrases = {"no translation", "null space"};
       const bool ok = RunCase(c);
       if (cls == CameraClass::kCentralFinite) {
         EXPECT_FALSE(ok) << c.name;
@@ -230,7 +223,6 @@ TEST(DegenerateCatalogue, PureRotation) {
 TEST(DegenerateCatalogue, CoincidentAxes) {
   for (int seed = 0; seed < 3; ++seed) {
     Case c(CoincidentAxesScene(60, seed));
-    c.allowed_failures = kDegenerateCodes;
     c.failure_phrases = {"axis", "null space"};
     RelativePoseReport report;
     const Status s = EstimateRelativePose(c.options, c.rays1, c.rays2, &report);
@@ -274,8 +266,7 @@ TEST(DegenerateCatalogue, ExtremeScales) {
     for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite, CameraClass::kXSlitFiniteFinite,
                             CameraClass::kCentralFinite, CameraClass::kCentralInfinite}) {
       Case c(ScaledScene(cls, scale, 3 * MinimalCorrespondences(cls) + 10));
-      c.allowed_failures = kDegenerateCodes;
-      c.failure_phrases = {"null space"};
+        c.failure_phrases = {"null space"};
       // These scenes are well posed: the scale alone must not make them fail.
       EXPECT_TRUE(RunCase(c)) << c.name;
     }
