@@ -84,7 +84,9 @@ const std::string& BaseDirectory() {
     grid.x0 = grid.y0 = 0.0;
     grid.dx = grid.dy = 4.0;
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) grid.rays.push_back(Ray{Eigen::Vector3d::Zero(), Eigen::Vector3d(j - 1.0, i - 1.0, 2.0)});
+      for (int j = 0; j < 3; ++j) {
+        grid.rays.push_back(Ray{Eigen::Vector3d::Zero(), Eigen::Vector3d(j - 1.0, i - 1.0, 2.0)});
+      }
     }
     std::string error;
     NCSFM_FUZZ_CHECK(WriteRayGridFile(grid_path, grid, &error), "cannot write the grid side file: " + error);
@@ -134,7 +136,8 @@ void CheckCamera(const CameraModel& camera, const std::string& context) {
   NCSFM_FUZZ_CHECK(KnownModel(camera.model_name()), context + "unknown model " + camera.model_name());
   NCSFM_FUZZ_CHECK(camera.width() > 0 && camera.height() > 0, context + "image size");
   const std::vector<double> params = camera.Params();
-  NCSFM_FUZZ_CHECK(params.size() == camera.ParamNames().size(), context + "parameter names and values differ in number");
+  NCSFM_FUZZ_CHECK(params.size() == camera.ParamNames().size(),
+                   context + "parameter names and values differ in number");
   for (double p : params) NCSFM_FUZZ_CHECK(std::isfinite(p), context + "non-finite parameter");
   const CanonicalFrame frame = camera.canonical_frame();
   NCSFM_FUZZ_CHECK(frame.camera_class == camera.camera_class(), context + "canonical frame of another class");

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Builds the unit tests and apps with AddressSanitizer + UndefinedBehaviorSanitizer in the shared
-# sanitized build directory (scripts/asan_build.sh: clang-14, Debug -O1, -DNCSFM_ENABLE_SANITIZERS=ON)
-# and runs them with ctest. Any sanitizer report fails the test that triggered it. Extra arguments go
-# to ctest (e.g. -R classify/).
+# Builds the unit tests with AddressSanitizer + UndefinedBehaviorSanitizer (-DNCSFM_ENABLE_SANITIZERS=ON,
+# GCC, Debug with -O1 -g: assertions stay on, benchmarks off) in ./build-asan and
+# runs them with ctest. scripts/test.sh runs it after the normal suite (fuzz/README.md says why this is a
+# GCC build and the fuzzers' is a separate clang one). Any sanitizer report
+# fails the test that triggered it. Extra arguments go to ctest (e.g. -R classify/).
 #
 #   NCSFM_ASAN_BUILD_DIR build directory (default build-asan)
 #   NCSFM_JOBS           build and ctest parallelism (default 2)
@@ -12,8 +13,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${NCSFM_JOBS:-2}
-BUILD_DIR=$(bash scripts/asan_build.sh)
-# Everything, the fuzz targets included (a few small files; scripts/fuzz.sh then has nothing to build).
+BUILD_DIR=${NCSFM_ASAN_BUILD_DIR:-build-asan}
+
+bash scripts/setup.sh
+export CCACHE_BASEDIR="$PWD"
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DNCSFM_ENABLE_SANITIZERS=ON -DNCSFM_BUILD_TESTS=ON -DNCSFM_BUILD_APPS=ON -DNCSFM_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
 
 # halt_on_error/abort: the first report ends the test with a failure. detect_leaks: LeakSanitizer too.

@@ -146,7 +146,8 @@ int RunScene(const DegenerateScene& scene, const Expectation& expect) {
 TEST(CalibrateDegenerate, NoPoseIsDefined) {
   RunScene(testing_util::IdenticalRaysScene(40), MustFail("", {"one line"}));
   RunScene(testing_util::IdenticalRaysScene(40), MustFail("--camera_class=non-central", {"null space"}));
-  RunScene(testing_util::ThroughOnePointScene(60, 0), MustFail("--camera_class=non-central", {"null space of dimension 10"}));
+  RunScene(testing_util::ThroughOnePointScene(60, 0),
+           MustFail("--camera_class=non-central", {"null space of dimension 10"}));
   for (bool central : {false, true}) {
     const DegenerateScene epi = testing_util::CoplanarRaysScene(central, 50, 0);
     RunScene(epi, MustFail("", {"one plane"}));
@@ -166,7 +167,8 @@ TEST(CalibrateDegenerate, FewerThanMinimal) {
 
 TEST(CalibrateDegenerate, PoseOrStatus) {
   for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
-    EXPECT_EQ(RunScene(testing_util::PureRotationScene(cls, 80, 0), PoseOrFailure({"no translation", "null space"})), 0);
+    EXPECT_EQ(RunScene(testing_util::PureRotationScene(cls, 80, 0), PoseOrFailure({"no translation", "null space"})),
+              0);
   }
   // Coincident axes, with RANSAC bounded to 500 samples. Known defect (reported with issue 8, the fix
   // belongs in ransac/relative_pose_estimator): RANSAC scores the representative with the unobservable

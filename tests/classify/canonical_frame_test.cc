@@ -157,8 +157,10 @@ TEST(CanonicalFrame, XSlitWithNearlyMeetingSlitsStaysOrthonormal) {
 // classifier fell back to axial or non-central. The frame of a scaled x-slit is the scaled frame.
 TEST(CanonicalFrame, XSlitFrameDoesNotDependOnTheUnitOfLength) {
   constexpr double kRelativeTol = 1e-12;
-  const PluckerLine a = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0, 0.2, 1));
-  const PluckerLine b = PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.1, 0.9, 0.4), Eigen::Vector3d(1, 0.1, 0.5));
+  const PluckerLine a =
+      PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0, 0.2, 1));
+  const PluckerLine b =
+      PluckerLine::FromPointAndDirection(Eigen::Vector3d(0.1, 0.9, 0.4), Eigen::Vector3d(1, 0.1, 0.5));
   CanonicalFrame unit;
   ASSERT_TRUE(CanonicalFrameXSlit(a, b, &unit));
   for (double scale : {1e-12, 1e-9, 1e-6, 1e6, 1e9}) {

@@ -69,11 +69,17 @@ inline DegenerateScene CoplanarRaysScene(bool central, int num_correspondences, 
   d.truth = Rigid3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
                     Eigen::Vector3d(0.7, -0.3, 0.0));
   d.scene_depth = 6.5;
-  auto origin = [&rng, central]() {
-    return central ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), 0.0);
+  // One draw per statement: the order of draws inside one expression is unspecified (GCC and clang differ).
+  auto uniform_xy = [&rng](double lo_x, double hi_x, double lo_y, double hi_y) {
+    const double x = rng.Uniform(lo_x, hi_x);
+    const double y = rng.Uniform(lo_y, hi_y);
+    return Eigen::Vector3d(x, y, 0.0);
+  };
+  auto origin = [&uniform_xy, central]() {
+    return central ? Eigen::Vector3d::Zero() : uniform_xy(-0.5, 0.5, -0.5, 0.5);
   };
   for (int i = 0; i < num_correspondences; ++i) {
-    const Eigen::Vector3d point(rng.Uniform(-3.0, 3.0), rng.Uniform(4.0, 9.0), 0.0);
+    const Eigen::Vector3d point = uniform_xy(-3.0, 3.0, 4.0, 9.0);
     const Eigen::Vector3d o1 = origin();
     const Eigen::Vector3d o2 = origin();
     d.rays1.emplace_back(o1, (point - o1).normalized());
@@ -104,11 +110,14 @@ inline DegenerateScene CoincidentAxesScene(int num_correspondences, int seed) {
   const SyntheticCamera camera = SyntheticCamera::Random(CameraClass::kAxialFinite, &rng);
   DegenerateScene d;
   d.name = "coincident axes, seed " + std::to_string(seed);
-  d.truth = Rigid3d(Eigen::AngleAxisd(rng.Uniform(0.3, 2.5), Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-                    Eigen::Vector3d(0.0, 0.0, rng.Uniform(0.3, 1.0)));
+  const double angle = rng.Uniform(0.3, 2.5);
+  const double shift = rng.Uniform(0.3, 1.0);
+  d.truth = Rigid3d(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                    Eigen::Vector3d(0.0, 0.0, shift));
   d.scene_depth = 6.5;
   while (static_cast<int>(d.rays1.size()) < num_correspondences) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const Eigen::Vector3d direction = rng.UnitVector3();
+    const Eigen::Vector3d point = direction * rng.Uniform(4.0, 9.0);
     Ray r1, r2;
     if (!camera.RayThrough(point, nullptr, &rng, &r1) || !camera.RayThrough(d.truth * point, nullptr, &rng, &r2)) {
       continue;
