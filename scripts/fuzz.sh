@@ -6,6 +6,7 @@
 #   NCSFM_FUZZ_SECONDS   seconds per target (default 20)
 #   NCSFM_FUZZ_TARGETS   space-separated subset of the targets (default: all in build-fuzz/fuzz/fuzzers.txt)
 #   NCSFM_FUZZ_MAX_LEN   -max_len in bytes (default 4096)
+#   NCSFM_FUZZ_FORK      libFuzzer -fork=N worker processes (default 0: one in-process run)
 #   NCSFM_FUZZ_BUILD_DIR build directory (default build-fuzz); reproducers go to <build dir>/fuzz-artifacts/
 #   NCSFM_JOBS           build parallelism (default 2)
 # Reproduce a crash:  ./build-fuzz/fuzz/fuzz_<target> <reproducer>   (NCSFM_FUZZ_VERBOSE=1 prints the
@@ -16,6 +17,7 @@ JOBS=${NCSFM_JOBS:-2}
 SECONDS_PER_TARGET=${NCSFM_FUZZ_SECONDS:-20}
 MAX_LEN=${NCSFM_FUZZ_MAX_LEN:-4096}
 BUILD_DIR=${NCSFM_FUZZ_BUILD_DIR:-build-fuzz}
+FORK=${NCSFM_FUZZ_FORK:-0}
 
 # The library's own dependencies (scripts/setup.sh), then clang-14 with its fuzzer and sanitizer runtimes.
 bash scripts/setup.sh
@@ -33,9 +35,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 export CCACHE_BASEDIR="$PWD"
-# Debug keeps assertions (Eigen's bounds checks, glog DCHECKs) on; -O1 keeps the fuzzers fast.
+# Debug keeps assertions (Eigen's bounds checks, glog DCHECKs) on; -O1 keeps the fuzzers fast;
+# -gline-tables-only keeps file:line in reports at a fraction of -g's compile time.
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DNCSFM_BUILD_FUZZERS=ON -DNCSFM_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DNCSFM_BUILD_FUZZERS=ON -DNCSFM_BUILD_TESTS=OFF \
   -DNCSFM_BUILD_APPS=OFF -DNCSFM_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS" --target ncsfm_fuzzers
 
@@ -69,8 +72,10 @@ for t in "${targets[@]}"; do
   log="$artifacts/$t.log"
   echo "fuzz: $t for ${SECONDS_PER_TARGET}s ($(find "$corpus" -type f | wc -l) seeds)"
   set +e
+  fork=()
+  [ "$FORK" -gt 0 ] && fork=(-fork="$FORK")
   "$binary" -max_total_time="$SECONDS_PER_TARGET" -max_len="$MAX_LEN" -timeout=25 -rss_limit_mb=2560 \
-    -print_final_stats=1 -artifact_prefix="$artifacts/$t-" "${dict[@]}" "$corpus" > "$log" 2>&1
+    -print_final_stats=1 -artifact_prefix="$artifacts/$t-" "${fork[@]}" "${dict[@]}" "$corpus" > "$log" 2>&1
   rc=$?
   set -e
   stats=$(grep -E '^stat::number_of_executed_units|^stat::average_exec_per_sec' "$log" | tr '\n' ' ')

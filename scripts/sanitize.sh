@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the unit tests with AddressSanitizer + UndefinedBehaviorSanitizer (-DNCSFM_ENABLE_SANITIZERS=ON,
-# Debug with -O1 -g: assertions stay on) in ./build-asan and runs them with ctest. Any sanitizer report
+# GCC, Debug with -O1 -g: assertions stay on, benchmarks off) in ./build-asan and
+# runs them with ctest. scripts/test.sh runs it after the normal suite (fuzz/README.md says why this is a
+# GCC build and the fuzzers' is a separate clang one). Any sanitizer report
 # fails the test that triggered it. Extra arguments go to ctest (e.g. -R classify/).
 #
 #   NCSFM_ASAN_BUILD_DIR build directory (default build-asan)

@@ -11,3 +11,4 @@ foreach(family rig axial_bar spherical_mirror central xslit pushbroom random_ray
   add_test(NAME twoview/robust_matrix/${family} COMMAND test_twoview_robust_matrix --gtest_filter=*/${family}_N*)
   set_tests_properties(twoview/robust_matrix/${family} PROPERTIES TIMEOUT 300)
 endforeach()
+ncsfm_add_test(NAME degenerate_catalogue SRCS degenerate_catalogue_test.cc LINK_LIBS ncsfm_twoview ncsfm_testing)

@@ -17,6 +17,10 @@ namespace ncsfm {
 //
 // Pose convention: cam2_from_cam1, X2 = R X1 + t, in the caller's local frames.
 //
+// Degenerate data: the class's linear solver first runs on ALL correspondences; if it reports
+// kDegenerate (e.g. central rays forced to non-central, coplanar rays, pure rotation of a central camera),
+// that status is returned without sampling, since every sample's system is then degenerate too.
+//
 // Hypotheses come from small samples: the five-point solver (central-finite), the linear 4-point
 // solver (central-infinite) and the numerical six-point solver (every non-central class), so 50%
 // outliers are practical on every class (measured in tests/twoview and ransac/relative_pose_estimator.h);
