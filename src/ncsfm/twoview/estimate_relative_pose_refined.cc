@@ -44,6 +44,16 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
   if (rays2.size() != n || initial_inlier_mask.size() != n) {
     return Status(StatusCode::kInvalidArgument, "rays1, rays2 and the inlier mask must have the same size");
   }
+  // Orthographic cameras observe no depth: the gold-standard points can slide far along the common viewing
+  // direction, where the angular errors measured from the rays' origins stop constraining the pose, and an
+  // unweighted cost lets the few correspondences that end up with large residuals pull the rotation
+  // (orthographic family, N = 100, 0.5 px, 10 trials: median rotation error 0.56 deg without a loss, 0.055 deg
+  // with Huber at max_error / 3, linear estimate 0.048 deg). There a Huber loss is used unless the caller chose one.
+  RefineOptions refine_options = options.refine;
+  if (camera_class == CameraClass::kCentralInfinite && refine_options.loss == RobustLossType::kNone) {
+    refine_options.loss = RobustLossType::kHuber;
+    refine_options.loss_scale_rad = options.max_error / 3.0;
+  }
   report->cam2_from_cam1 = initial_cam2_from_cam1;
   report->inlier_mask = initial_inlier_mask;
   report->angular_errors_rad.resize(n);
@@ -62,7 +72,7 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
     }
     RefineResult refined;
     report->refine_status =
-        RefineRelativePose(options.refine, in1, in2, camera_class, report->cam2_from_cam1, &refined);
+        RefineRelativePose(refine_options, in1, in2, camera_class, report->cam2_from_cam1, &refined);
     ++report->num_refinement_rounds;
     if (!report->refine_status.ok()) break;
     for (int& j : refined.rejected) {

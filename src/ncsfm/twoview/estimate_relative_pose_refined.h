@@ -26,7 +26,8 @@ namespace ncsfm {
 struct InlierRefinementOptions {
   // No robust loss by default: the RANSAC threshold has removed the gross outliers and the deletion test the
   // subtle ones; a Huber loss at the scale of the noise would down-weight a quarter of the inliers and weaken
-  // the test (which then sees the reweighted problem).
+  // the test (which then sees the reweighted problem). Exception: orthographic (central-infinite) data get a
+  // Huber loss at max_error / 3 when refine.loss is kNone (see the .cc for why and the measurement).
   RefineOptions refine;
   double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
   int max_refinement_rounds = 3;
