@@ -8,7 +8,8 @@
 
 The encoding mirrors FuzzedDataReader (fuzz/fuzz_support.cc) and the decoders in fuzz/ray_decoder.cc,
 classify_rays_fuzzer.cc and estimate_relative_pose_fuzzer.cc; keep them in step. Deterministic: running
-it again rewrites the same bytes. Usage: python3 fuzz/make_binary_seeds.py
+it again rewrites the same bytes. scripts/fuzz.sh runs it into its scratch corpus, so only the
+reproducers that fuzzing found are committed. Usage: python3 fuzz/make_binary_seeds.py [OUTPUT_ROOT]
 """
 import math
 import os
@@ -111,7 +112,8 @@ def write(directory, name, data):
 
 
 def main():
-    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
+    # Output root: argv[1] (scripts/fuzz.sh passes its scratch corpus), else fuzz/corpus.
+    root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
     classify = os.path.join(root, "classify_rays")
     pose = os.path.join(root, "estimate_relative_pose")
     os.makedirs(classify, exist_ok=True)

@@ -60,12 +60,15 @@ export TMPDIR="$work/tmp"
 # Sanitizer reports abort (so libFuzzer saves the input); leaks are checked; no core files.
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:disable_coredump=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
+# The binary seeds of the decoder-driven targets are generated (deterministically) into the scratch corpus;
+# fuzz/corpus/ holds the text seeds and the reproducers that fuzzing found.
+python3 fuzz/make_binary_seeds.py "$work"
 failed=()
 for t in "${targets[@]}"; do
   binary="$BUILD_DIR/fuzz/fuzz_$t"
   [ -x "$binary" ] || { echo "fuzz: no target '$t' (built: $(tr '\n' ' ' < "$BUILD_DIR/fuzz/fuzzers.txt"))"; exit 2; }
   corpus="$work/$t"
-  mkdir -p "$corpus"
+  mkdir -p "$corpus"  # may already hold generated seeds
   [ -d "fuzz/corpus/$t" ] && cp -R "fuzz/corpus/$t/." "$corpus/"
   dict=()
   [ -f "fuzz/dict/$t.dict" ] && dict=(-dict="fuzz/dict/$t.dict")
