@@ -69,6 +69,7 @@ struct Expectation {
   bool must_fail = false;             // no pose is defined: exit 1 only
   std::vector<std::string> phrases;   // exit 1: the message contains one of these
   std::string unobservable;           // exit 0: the result must declare this component unobservable
+  int min_inliers = 0;                // exit 0: at least this many inliers
 };
 
 // No pose is defined: exit 1 naming one of `phrases`.
@@ -129,6 +130,7 @@ int RunScene(const DegenerateScene& scene, const Expectation& expect) {
   if (!expect.unobservable.empty()) {
     EXPECT_TRUE(unobservable(expect.unobservable.c_str())) << who << ": " << expect.unobservable << " not declared";
   }
+  EXPECT_GE(result.num_inliers, expect.min_inliers) << who << "\n" << run.output;
   EXPECT_LT(RotationAngleBetween(result.rotation, scene.truth.rotation) * kRadToDeg, kMaxRotationErrorDeg)
       << who << ": exit 0 with a wrong rotation\n" << run.output;
   const double t_norm = scene.truth.translation.norm();
@@ -170,16 +172,12 @@ TEST(CalibrateDegenerate, PoseOrStatus) {
     EXPECT_EQ(RunScene(testing_util::PureRotationScene(cls, 80, 0), PoseOrFailure({"no translation", "null space"})),
               0);
   }
-  // Coincident axes, with RANSAC bounded to 500 samples. Known defect (reported with issue 8, the fix
-  // belongs in ransac/relative_pose_estimator): RANSAC scores the representative with the unobservable
-  // along-axis shift set to 0, but the angular residual depends on that shift through cheirality (a wrong
-  // shift moves some triangulated points behind a ray's origin). On this noiseless scene only 31 of 60
-  // correspondences are then inliers, no sample reaches the stopping consensus, and the default 100000
-  // samples take ~56 s. The pose itself is right and its shift is declared unobservable, which is
-  // what this checks.
+  // Coincident axes: the shift along the axis is unobservable and declared so. RANSAC chooses it by cheirality
+  // for the hypotheses whose axes coincide (pose/axis_shift.h): with the shift at 0 instead, only 31 of these 60
+  // noiseless correspondences were inliers and the default 100000 samples took ~56 s (measured before the fix).
   const DegenerateScene axes = testing_util::CoincidentAxesScene(60, 0);
   Expectation coincident = PoseOrFailure({"axis", "null space"}, "translation_along_axis");
-  coincident.flags = "--max_iterations=500";
+  coincident.min_inliers = 60;
   EXPECT_EQ(RunScene(axes, coincident), 0);
   for (double scale : {1e9, 1e-9}) {
     for (CameraClass cls : {CameraClass::kNonCentral, CameraClass::kAxialFinite, CameraClass::kXSlitFiniteFinite}) {

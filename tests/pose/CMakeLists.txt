@@ -1,4 +1,5 @@
 ncsfm_add_test(NAME cheirality SRCS cheirality_test.cc LINK_LIBS ncsfm_pose ncsfm_testing)
+ncsfm_add_test(NAME axis_shift SRCS axis_shift_test.cc LINK_LIBS ncsfm_pose ncsfm_util)
 # Non-central family (n, af, ai): pose from the linear essential matrices.
 ncsfm_add_test(NAME pose_from_noncentral_essential SRCS pose_from_noncentral_essential_test.cc
                LINK_LIBS ncsfm_pose ncsfm_testing opengv)

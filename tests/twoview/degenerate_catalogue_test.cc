@@ -236,6 +236,18 @@ TEST(DegenerateCatalogue, CoincidentAxes) {
       const Eigen::Vector3d dt = best.cam2_from_cam1.translation - c.truth.translation;
       EXPECT_LT((dt - dt.dot(axis) * axis).norm(), kMaxRelativeTranslationError * c.truth.translation.norm())
           << c.name << ": transverse translation wrong";
+      // The unobservable shift is chosen by cheirality (pose/axis_shift.h): every point in front.
+      EXPECT_EQ(best.num_in_front, best.num_tested) << c.name;
+    }
+    // RANSAC scores hypotheses with angular errors, which see the shift through cheirality: with the shift
+    // chosen by cheirality every noiseless correspondence is an inlier, and the consensus stops the sampling.
+    RobustRelativePoseOptions robust;
+    robust.two_view = c.options;
+    RobustRelativePoseReport robust_report;
+    const Status rs = EstimateRelativePoseRobust(robust, c.rays1, c.rays2, &robust_report);
+    if (rs.ok()) {
+      EXPECT_EQ(robust_report.num_inliers, 60) << c.name;
+      EXPECT_LT(robust_report.num_trials, 1000) << c.name;
     }
     RunCase(c);
   }

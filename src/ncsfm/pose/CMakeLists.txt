@@ -1,6 +1,7 @@
 ncsfm_add_library(NAME ncsfm_pose
   SRCS
     angular_error.cc
+    axis_shift.cc
     cheirality.cc
     linear_relative_pose.cc
     # Non-central family (n, af, ai): pose from the linear essential matrices.

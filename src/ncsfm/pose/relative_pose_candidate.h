@@ -12,7 +12,9 @@ namespace ncsfm {
 enum UnobservableComponent : unsigned {
   kObservableAll = 0,
   kTranslationScale = 1u << 0,             // central-finite: only the direction of t (|t| = 1 returned)
-  kTranslationAlongAxis = 1u << 1,         // axial, coincident axes: shift along the axis (set to 0)
+  // axial, coincident axes: shift along the axis (0 from the solvers; the two-view entry points and RANSAC
+  // replace it by a shift that puts the most points in front, pose/axis_shift.h)
+  kTranslationAlongAxis = 1u << 1,
   kRotationAboutInfiniteAxis = 1u << 2,    // axial-infinite, same infinite axis; central-infinite: beta
   kTranslationTransverse = 1u << 3,        // axial-infinite same axis: t2, t3; central-infinite: t3, t_par
   kRotationTwofold = 1u << 4,              // x-slit with W = 0 (perpendicular pushbroom): R vs R Rz(pi)

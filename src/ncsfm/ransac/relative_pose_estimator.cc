@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "ncsfm/pose/angular_error.h"
+#include "ncsfm/pose/axis_shift.h"
 #include "ncsfm/pose/cheirality.h"
 #include "ncsfm/solvers/central_relative_pose_5pt.h"
 #include "ncsfm/solvers/generalized_relative_pose_6pt.h"
@@ -99,8 +100,8 @@ RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const Lin
       mean /= static_cast<double>(rays->size());
       for (const Ray& r : *rays) sum_sq += (r.origin - mean).squaredNorm();
     }
-    const double extent = std::sqrt(sum_sq / (2.0 * rays1_.size()));
-    if (extent > 0.0) max_baseline_ = kMaxBaselineToCameraExtent * extent;
+    extent_ = std::sqrt(sum_sq / (2.0 * rays1_.size()));
+    if (extent_ > 0.0) max_baseline_ = kMaxBaselineToCameraExtent * extent_;
   }
 }
 
@@ -130,6 +131,7 @@ int RelativePoseEstimator::SelectCandidates(const std::vector<int>& sample,
     r1.push_back(rays1_[i]);
     r2.push_back(rays2_[i]);
   }
+  if (camera_class_ == CameraClass::kAxialFinite) ResolveAxisShift(candidates);
   CheiralityOptions cheirality;
   cheirality.max_tested = 0;
   EvaluateCheirality(r1, r2, cheirality, candidates);
@@ -144,6 +146,28 @@ int RelativePoseEstimator::SelectCandidates(const std::vector<int>& sample,
     models->push_back(c.cam2_from_cam1);
   }
   return static_cast<int>(models->size());
+}
+
+void RelativePoseEstimator::ResolveAxisShift(std::vector<RelativePoseCandidate>* candidates) const {
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // canonical axial frames
+  const size_t num = candidates->size();
+  for (size_t k = 0; k < num; ++k) {
+    RelativePoseCandidate& c = (*candidates)[k];
+    const bool flagged = (c.unobservable & kTranslationAlongAxis) != 0;
+    if (!flagged && !AxesCoincideCanonical(c.cam2_from_cam1, kCoincidentAxesAngleTol, kCoincidentAxesOffsetTol * extent_)) {
+      continue;
+    }
+    AxisShiftChoice choice;
+    if (!ChooseShiftAlongAxis(c.cam2_from_cam1, axis, rays1_, rays2_, nullptr, &choice) || choice.shift == 0.0) continue;
+    if (flagged) {
+      c.cam2_from_cam1.translation += choice.shift * axis;
+    } else {
+      // Nearly coincident: the shift is observable but weakly, so keep the hypothesis and add the shifted one.
+      RelativePoseCandidate shifted = c;
+      shifted.cam2_from_cam1.translation += choice.shift * axis;
+      candidates->push_back(shifted);
+    }
+  }
 }
 
 int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const {

@@ -62,6 +62,13 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // samples whose null vector has an R block near zero, and at such baselines angular errors measured from
 // the rays' origins can no longer tell them from the truth (measured on x-slit data: |t| of 1e7 to 1e9
 // collecting 60-70% of the correspondences).
+//
+// Coincident axes (axial-finite, MATH.md §5): the shift along the common axis is unobservable, and the
+// angular residual still depends on it through cheirality (a wrong shift moves points behind a ray's origin).
+// Hypotheses whose axes coincide (flagged kTranslationAlongAxis by the linear solver, or within
+// kCoincidentAxesAngleTol / kCoincidentAxesOffsetTol x the camera extent) get the shift that puts the most
+// correspondences in front (pose/axis_shift.h, over all data); nearly coincident ones keep their own shift as
+// well, as a second hypothesis.
 class RelativePoseEstimator {
  public:
   using Model = Rigid3d;
@@ -78,6 +85,8 @@ class RelativePoseEstimator {
 
   const int kMinNumSamples;
   static constexpr double kMaxBaselineToCameraExtent = 1e4;
+  static constexpr double kCoincidentAxesAngleTol = 1e-2;   // radians
+  static constexpr double kCoincidentAxesOffsetTol = 1e-2;  // times the camera extent
 
   size_t NumData() const { return rays1_.size(); }
   MinimalSolver minimal_solver() const { return solver_; }
@@ -99,6 +108,8 @@ class RelativePoseEstimator {
   // Keeps the candidates as good as the best on cheirality over the sample, within the baseline bound.
   int SelectCandidates(const std::vector<int>& sample, std::vector<RelativePoseCandidate>* candidates,
                        std::vector<Model>* models) const;
+  // Coincident axes (see the class comment); may append candidates.
+  void ResolveAxisShift(std::vector<RelativePoseCandidate>* candidates) const;
   int EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const;
   int EstimateWithPoses(const std::vector<int>& sample, bool minimal, std::vector<Model>* models) const;
 
@@ -108,6 +119,7 @@ class RelativePoseEstimator {
   CanonicalFrame frame1_, frame2_;
   std::vector<Ray> rays1_, rays2_;
   std::vector<PluckerLine> lines1_, lines2_;
+  double extent_ = 0.0;        // RMS spread of the ray origins (0 for central classes)
   double max_baseline_ = 0.0;  // 0: no bound (central classes, or rays from one point)
 };
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/pose/axis_shift.h"
 #include "ncsfm/pose/linear_relative_pose.h"
 #include "ncsfm/twoview/two_view_internal.h"
 
@@ -143,7 +144,17 @@ Status FinishTwoView(const RelativePoseOptions& options, const std::vector<Ray>&
                      std::vector<RelativePoseCandidate> candidates, RelativePoseReport* report) {
   const CanonicalFrame& f1 = report->classification1.frame;
   const CanonicalFrame& f2 = report->classification2.frame;
-  for (RelativePoseCandidate& c : candidates) c.cam2_from_cam1 = LocalPoseFromCanonical(c.cam2_from_cam1, f1, f2);
+  for (RelativePoseCandidate& c : candidates) {
+    c.cam2_from_cam1 = LocalPoseFromCanonical(c.cam2_from_cam1, f1, f2);
+    // Coincident axes: the unobservable shift along the axis is chosen by cheirality (pose/axis_shift.h).
+    AxisShiftChoice choice;
+    if ((c.unobservable & kTranslationAlongAxis) != 0) {
+      const Eigen::Vector3d axis = f2.canonical_from_local.rotation.transpose() * Eigen::Vector3d::UnitZ();
+      if (ChooseShiftAlongAxis(c.cam2_from_cam1, axis, rays1, rays2, nullptr, &choice)) {
+        c.cam2_from_cam1.translation += choice.shift * axis;
+      }
+    }
+  }
   EvaluateCheirality(rays1, rays2, options.cheirality, &candidates);
   RankCandidates(options.ranking, &candidates);
   report->candidates = std::move(candidates);

@@ -39,7 +39,8 @@ namespace ncsfm {
 //
 // What is not observable is never invented: see RelativePoseCandidate::unobservable (central finite:
 // |t| = 1 returned; central infinite: beta, t3 and t_parallel; axial with coincident axes: the shift
-// along the axis; x-slit with W = 0: the twofold rotation).
+// along the axis, returned as a shift that puts the most points in front, pose/axis_shift.h; x-slit with
+// W = 0: the twofold rotation).
 struct RelativePoseOptions {
   // Force a class instead of detecting it (both views are then put in that class's canonical frame,
   // fitted by the detector's geometry fit for that class).
