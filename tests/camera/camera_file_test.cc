@@ -227,6 +227,30 @@ TEST(CameraFile, BadJsonGivesClearErrors) {
                   "params.sphere_centre: must be an array of 3 numbers");
 }
 
+// GlcCameraJson writes what CameraToJson writes for a GlcModel, also for an EPI GLC (no model), which the
+// reader then refuses naming the degeneracy.
+TEST(CameraFile, GlcCameraJsonMatchesTheModelsAndDescribesAnEpi) {
+  GlcParams g;
+  g.width = g.height = 30, g.f = 10, g.cx = g.cy = 5;
+  g.generators = {Eigen::Vector4d(0.1, 0.2, 0.0, 0.0), Eigen::Vector4d(1.5, 0.1, 1.0, 0.0),
+                  Eigen::Vector4d(0.3, 1.7, 0.0, 1.0)};
+  std::string error, from_model, from_params;
+  const std::unique_ptr<GlcModel> model = GlcModel::Create(g, GlcOptions(), &error);
+  ASSERT_NE(model, nullptr) << error;
+  ASSERT_TRUE(CameraToJson(*model, &from_model, &error)) << error;
+  ASSERT_TRUE(GlcCameraJson(g, GlcOptions(), &from_params, &error)) << error;
+  EXPECT_EQ(from_params, from_model);
+  // Three coplanar rays: an EPI.
+  g.generators = {Eigen::Vector4d(0.0, 0.0, 0.0, 0.0), Eigen::Vector4d(0.1, 0.0, 1.0, 0.0),
+                  Eigen::Vector4d(2.0, 0.0, 3.0, 0.0)};
+  ASSERT_TRUE(GlcCameraJson(g, GlcOptions(), &from_params, &error)) << error;
+  EXPECT_EQ(CameraFromJson(from_params, "", &error), nullptr);
+  EXPECT_NE(error.find("EPI"), std::string::npos) << error;
+  g.f = std::nan("");
+  EXPECT_FALSE(GlcCameraJson(g, GlcOptions(), &from_params, &error));
+  EXPECT_NE(error.find("finite"), std::string::npos) << error;
+}
+
 TEST(CameraFile, BadRigAndGridGiveClearErrors) {
   // A camera object without its closing brace, so that keys can be appended.
   const std::string cam_open = std::string(R"({"model": "pinhole", "params": {)") + kPinholeParams + "}";

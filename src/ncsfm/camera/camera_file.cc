@@ -455,6 +455,14 @@ void WriteDeclaredClass(const CanonicalFrame& f, Json* p) {
   }
 }
 
+void WriteGlcParams(const GlcParams& q, const GlcOptions& options, Json* p) {
+  *p = {{"width", q.width}, {"height", q.height}, {"f", q.f}, {"cx", q.cx}, {"cy", q.cy}};
+  Json generators = Json::array();
+  for (const Eigen::Vector4d& r : q.generators) generators.push_back(Json::array({r(0), r(1), r(2), r(3)}));
+  (*p)["generators"] = generators;
+  (*p)["relative_tolerance"] = options.relative_tolerance;
+}
+
 // side_stem: base name for side files ("" = side files not allowed).
 bool WriteCamera(const CameraModel& camera, const std::string& side_stem, Json* out, std::vector<SideFile>* side_files,
                  std::string* error) {
@@ -487,12 +495,7 @@ bool WriteCamera(const CameraModel& camera, const std::string& side_stem, Json* 
     p = {{"width", q.width}, {"height", q.height}, {"fx", q.fx}, {"cx", q.cx},
          {"fy", q.fy},       {"cy", q.cy},         {"tilt", q.tilt}};
   } else if (const auto* m = dynamic_cast<const GlcModel*>(&camera)) {
-    const GlcParams& q = m->params();
-    p = {{"width", q.width}, {"height", q.height}, {"f", q.f}, {"cx", q.cx}, {"cy", q.cy}};
-    Json generators = Json::array();
-    for (const Eigen::Vector4d& r : q.generators) generators.push_back(Json::array({r(0), r(1), r(2), r(3)}));
-    p["generators"] = generators;
-    p["relative_tolerance"] = m->options().relative_tolerance;
+    WriteGlcParams(m->params(), m->options(), &p);
   } else if (const auto* m = dynamic_cast<const CatadioptricSphereModel*>(&camera)) {
     WritePinholeParams(m->params().camera, &p);
     p["sphere_centre"] = Vec3(m->params().sphere_centre);
@@ -544,6 +547,24 @@ std::unique_ptr<CameraModel> CameraFromJson(const std::string& json_text, const 
   } catch (const nlohmann::json::exception& e) {
     Fail(error, std::string("invalid JSON: ") + e.what());
     return nullptr;
+  }
+}
+
+bool GlcCameraJson(const GlcParams& params, const GlcOptions& options, std::string* json_text, std::string* error) {
+  bool finite = std::isfinite(params.f) && std::isfinite(params.cx) && std::isfinite(params.cy) &&
+                std::isfinite(options.relative_tolerance);
+  for (const Eigen::Vector4d& r : params.generators) finite = finite && r.allFinite();
+  if (!finite) return Fail(error, "glc: every parameter must be finite");
+  try {
+    Json j;
+    j["model"] = "glc";
+    Json p;
+    WriteGlcParams(params, options, &p);
+    j["params"] = p;
+    *json_text = j.dump(2) + "\n";
+    return true;
+  } catch (const nlohmann::json::exception& e) {
+    return Fail(error, std::string("JSON error: ") + e.what());
   }
 }
 

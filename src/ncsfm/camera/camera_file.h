@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ncsfm/camera/camera_model.h"
+#include "ncsfm/camera/glc.h"
 
 namespace ncsfm {
 
@@ -36,6 +37,11 @@ std::unique_ptr<CameraModel> CameraFromJson(const std::string& json_text, const 
 // The camera as JSON text (2-space indent, 17 significant digits so doubles round-trip exactly). Fails for
 // cameras that need a side file (generic_grid, alone or in a rig): use WriteCameraFile.
 bool CameraToJson(const CameraModel& camera, std::string* json_text, std::string* error);
+// The "glc" camera JSON of these parameters, as CameraToJson writes it for a GlcModel, whatever the GLC's
+// type: also for an EPI GLC (all rays in one plane), which has no GlcModel, so that a data set made with
+// one is described by a camera file. CameraFromJson and ReadCameraFile refuse that file with the model's
+// message (it names the EPI degeneracy). Fails only for non-finite values (JSON has no NaN).
+bool GlcCameraJson(const GlcParams& params, const GlcOptions& options, std::string* json_text, std::string* error);
 
 // Reads a camera file (and its side files). Errors start with the file name.
 std::unique_ptr<CameraModel> ReadCameraFile(const std::string& path, std::string* error);
