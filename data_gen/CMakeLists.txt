@@ -1,7 +1,7 @@
 # ncsfm_datagen: reproducible synthetic two-view worlds (issue 7). Neither the library nor the tool
 # is installed; the tool needs gflags (found when apps or tests are built).
 add_library(ncsfm_datagen_lib
-  number_text.cc world_options.cc world_camera.cc spherical_mirror.cc model_camera.cc model_families.cc families.cc
+  number_text.cc world_options.cc world_camera.cc spherical_mirror.cc model_camera.cc model_families.cc epi_camera.cc families.cc
   synthetic_world.cc world_truth.cc)
 target_include_directories(ncsfm_datagen_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(ncsfm_datagen_lib PUBLIC cxx_std_17)

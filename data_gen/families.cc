@@ -7,6 +7,7 @@
 
 #include <glog/logging.h>
 
+#include "data_gen/epi_camera.h"
 #include "data_gen/model_camera.h"
 #include "data_gen/model_families.h"
 #include "data_gen/number_text.h"
@@ -289,6 +290,17 @@ template <GlcType kType>
 std::unique_ptr<WorldCamera> MakeGlc(const WorldOptions& /*o*/, Random* rng) {
   return MakeGlcCamera(kType, rng);
 }
+// ---- glc_epi (data_gen/epi_camera.h): no Sturm class.
+bool CheckEpi(const WorldOptions& o, std::string* error) {
+  if (o.planar_scene) {
+    *error = "family glc_epi: planar does not apply (the scene of an EPI camera is already in the plane of its "
+             "rays)";
+    return false;
+  }
+  return true;
+}
+std::unique_ptr<WorldCamera> MakeEpi(const WorldOptions& /*o*/, Random* rng) { return EpiGlcCamera::Draw(rng); }
+
 template <GridCameraKind kKind>
 std::unique_ptr<WorldCamera> MakeGrid(const WorldOptions& /*o*/, Random* rng) {
   return MakeGridCamera(kKind, rng);
@@ -403,6 +415,13 @@ std::vector<WorldFamily> BuildFamilies() {
        "GLC, bilinear type: J with complex eigenvalues, no real line meets all rays (non-central only nominally: "
        "a linear congruence); GLC pixel model",
        false, false, true, NoDefaults, NoCheck, MakeGlc<GlcType::kBilinear>},
+      {"glc_epi", std::nullopt,
+       "GLC, EPI type: every ray in one plane (+-60 deg within it, origins spread 0.3-0.6 m along it); NO Sturm "
+       "class, so the relative pose is NOT estimable and the truth file says so; scene points where both views "
+       "see them: the whole plane with --motion=in_plane, else the line where the two views' planes meet (out of "
+       "view for about 1 seed in 3 of the generic motion: no scene); GLC pixel model, and a glc camera file that "
+       "ncsfm refuses as degenerate",
+       false, false, true, NoDefaults, CheckEpi, MakeEpi},
       {"generic_grid_fisheye", CameraClass::kCentralFinite,
        "generic per-pixel camera: a 40x40-node ray grid calibrated from a Kannala-Brandt fisheye (half-width 80-100 "
        "deg), interpolated in its class; grid pixel model",
@@ -432,15 +451,20 @@ const WorldFamily* FindWorldFamily(const std::string& name) {
   return nullptr;
 }
 
-bool MotionAppliesTo(WorldMotion motion, CameraClass camera_class) {
+bool MotionAppliesTo(WorldMotion motion, std::optional<CameraClass> camera_class) {
   switch (motion) {
     case WorldMotion::kCoincidentAxes: return camera_class == CameraClass::kAxialFinite;
     case WorldMotion::kSameInfiniteAxis: return camera_class == CameraClass::kAxialInfinite;
+    case WorldMotion::kInPlane: return !camera_class.has_value();
+    case WorldMotion::kPureTranslation: return camera_class.has_value();
     case WorldMotion::kGeneric:
-    case WorldMotion::kPureRotation:
-    case WorldMotion::kPureTranslation: return true;
+    case WorldMotion::kPureRotation: return true;
   }
   return false;
+}
+
+const char* WorldClassName(std::optional<CameraClass> camera_class) {
+  return camera_class.has_value() ? CameraClassName(*camera_class) : "none";
 }
 
 }  // namespace ncsfm

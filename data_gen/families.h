@@ -14,6 +14,7 @@
 // verification of the class) is generic.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,10 @@ namespace ncsfm {
 
 struct WorldFamily {
   const char* name;
-  CameraClass camera_class;
+  // The Sturm class of the family's rays; std::nullopt for the one degenerate family, glc_epi (all rays
+  // in one plane, MATH.md §7): its relative pose is not estimable, and its truth file says so
+  // (data_gen/world_truth.h).
+  std::optional<CameraClass> camera_class;
   const char* description;  // one line, for --list_families
   bool uses_num_cameras;    // whether WorldOptions::num_cameras applies
   bool uses_view_angle;     // whether WorldOptions::max_view_angle_deg applies
@@ -43,9 +47,13 @@ struct WorldFamily {
 const std::vector<WorldFamily>& WorldFamilies();
 // The family of that name, or nullptr.
 const WorldFamily* FindWorldFamily(const std::string& name);
-// The motions that apply to a class: all but kCoincidentAxes (axial-finite only) and
-// kSameInfiniteAxis (axial-infinite only).
-bool MotionAppliesTo(WorldMotion motion, CameraClass camera_class);
+// The motions that apply to a class: all but kCoincidentAxes (axial-finite only), kSameInfiniteAxis
+// (axial-infinite only) and kInPlane (no class). Without a class (glc_epi): kGeneric, kPureRotation and
+// kInPlane; not kPureTranslation, which moves the plane of the rays parallel to itself, so that no point
+// is seen by both views.
+bool MotionAppliesTo(WorldMotion motion, std::optional<CameraClass> camera_class);
+// CameraClassName, or "none" for a family without a Sturm class.
+const char* WorldClassName(std::optional<CameraClass> camera_class);
 
 }  // namespace ncsfm
 

@@ -42,7 +42,7 @@ class ModelWorldCamera : public WorldCamera {
                                                   std::optional<Eigen::Vector3d> preferred_view_direction,
                                                   std::string* error);
 
-  CameraClass camera_class() const override { return frame_.camera_class; }
+  std::optional<CameraClass> camera_class() const override { return frame_.camera_class; }
   // The model's ray of the point's pixel (camera frame); false unless the point projects (kOk, inside
   // the image), lies at least kWorldMinClearance in front of the ray's origin and within
   // kModelRayThroughTolerance of the ray. A rig (camera/rig.h) chooses uniformly (rng) among its

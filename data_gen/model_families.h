@@ -26,7 +26,8 @@
 //   orthographic          J = 0: parallel rays                                        central-infinite
 // (R a uniform rotation of the uv plane.)
 //
-// EPI (the eighth type, all rays in one plane) has no Sturm class and is not built here.
+// EPI (the eighth type, all rays in one plane) has no Sturm class and no GlcModel: data_gen/epi_camera.h
+// builds it (family glc_epi).
 //
 // Generic grids (camera/generic_grid.h): a RayGrid of 40 x 40 nodes over a 640 x 640 image, each node
 // the ray of a parametric camera at that pixel, interpolated by the grid model in the declared class:

@@ -24,7 +24,8 @@ DEFINE_bool(list_families, false, "Print the families (name, Sturm class, descri
 DEFINE_string(motion, "generic",
               "Relative motion: generic | coincident_axes (axial-finite families: rotation about the axis plus a "
               "shift along it) | same_infinite_axis (axial_infinite: rotation about e1 plus any translation) | "
-              "pure_rotation (t = 0 about the camera frame's origin) | pure_translation (R = I).");
+              "pure_rotation (t = 0 about the camera frame's origin) | pure_translation (R = I) | in_plane (glc_epi: "
+              "rotation about the normal of the plane of the rays plus a translation in it).");
 DEFINE_int32(num_correspondences, kDefaults.num_correspondences, "Number of correspondences (rows).");
 DEFINE_double(noise_px, 0.0,
               "Pixel noise (px, per axis) at focal length --focal_px: sets --noise_rad = noise_px / focal_px. "
@@ -98,7 +99,7 @@ bool IsDefault(const char* flag) {
 
 void ListFamilies() {
   for (const ncsfm::WorldFamily& f : ncsfm::WorldFamilies()) {
-    std::cout << f.name << "  [" << ncsfm::CameraClassName(f.camera_class) << "]  " << f.description << "\n";
+    std::cout << f.name << "  [" << ncsfm::WorldClassName(f.camera_class) << "]  " << f.description << "\n";
   }
 }
 
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
   const std::optional<ncsfm::WorldMotion> motion = ncsfm::WorldMotionFromName(FLAGS_motion);
   if (!motion.has_value()) {
     return Usage("unknown --motion '" + FLAGS_motion +
-                 "' (generic, coincident_axes, same_infinite_axis, pure_rotation, pure_translation)");
+                 "' (generic, coincident_axes, same_infinite_axis, pure_rotation, pure_translation, in_plane)");
   }
   options.motion = *motion;
   options.num_correspondences = FLAGS_num_correspondences;
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
     std::cerr << "ncsfm_datagen: cannot generate the scene: " << status.ToString() << "\n";
     return status.code() == ncsfm::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
   }
-  if (FLAGS_camera_file && world.camera->camera_model() == nullptr) {
+  if (FLAGS_camera_file && world.camera->camera_model() == nullptr && !world.camera->CameraFileJson()) {
     return Usage("--camera_file: family " + options.family +
                  " is not built on a camera model (fisheye, pinhole_rig, glc_*, generic_grid_*)");
   }
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
   }
   std::cout << "ncsfm_datagen: wrote " << paths.rays << " (" << world.rays1.size() << " correspondences, "
             << world.OutlierIndices().size() << " outliers, "
-            << ncsfm::CameraClassName(world.camera_class) << ", RMS noise "
+            << ncsfm::WorldClassName(world.camera_class) << ", RMS noise "
             << ncsfm::internal::ShortestDouble(world.rms_angular_noise_rad * 180.0 / M_PI) << " deg), " << paths.truth;
   if (!paths.matches.empty()) std::cout << ", " << paths.matches;
   if (FLAGS_camera_file && paths.camera.empty() &&

@@ -64,7 +64,7 @@ bool MakeMirrorCase(int n, double outlier_ratio, uint64_t seed, RobustCase* c, s
     *error = "spherical_mirror: " + s.message();
     return false;
   }
-  c->camera_class = world.camera_class;
+  c->camera_class = world.camera_class.value();
   c->rays1 = std::move(world.rays1);
   c->rays2 = std::move(world.rays2);
   c->is_outlier = std::move(world.is_outlier);

@@ -64,7 +64,7 @@ class SphericalMirrorCamera : public WorldCamera {
   SphericalMirrorCamera(CameraClass camera_class, const Eigen::Vector3d& eye, std::vector<SphereMirror> mirrors,
                         double body_radius, const Eigen::Vector3d& preferred_view_direction);
 
-  CameraClass camera_class() const override { return camera_class_; }
+  std::optional<CameraClass> camera_class() const override { return camera_class_; }
   // The ray (origin = reflection point, direction towards the point) through one of the mirrors that
   // see the point, drawn uniformly among them; with `reuse`, through the mirror whose surface is
   // nearest reuse->origin.

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <glog/logging.h>
 
 #include "ncsfm/classify/classify_rays.h"
@@ -38,8 +39,9 @@ uint64_t StreamSeed(uint64_t seed, Stream stream) {
 
 double RandomSign(Random* rng) { return rng->Uniform() < 0.5 ? -1.0 : 1.0; }
 
-// canonical_cam2_from_cam1 for the motion (world_options.h).
-Rigid3d DrawMotion(const WorldOptions& o, Random* rng) {
+// canonical_cam2_from_cam1 for the motion (world_options.h); `plane_normal` is that of the camera's
+// RayPlane (kInPlane only).
+Rigid3d DrawMotion(const WorldOptions& o, const Eigen::Vector3d& plane_normal, Random* rng) {
   const double angle = rng->Uniform(o.min_rotation_deg, o.max_rotation_deg) * kDegToRad;
   const double shift = rng->Uniform(o.min_translation, o.max_translation);
   switch (o.motion) {
@@ -59,6 +61,12 @@ Rigid3d DrawMotion(const WorldOptions& o, Random* rng) {
       return Rigid3d(rng->RotationWithAngle(angle), Eigen::Vector3d::Zero());
     case WorldMotion::kPureTranslation:
       return Rigid3d(Eigen::Matrix3d::Identity(), rng->UnitVector3() * shift);
+    case WorldMotion::kInPlane: {
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(RandomSign(rng) * angle, plane_normal).toRotationMatrix();
+      const Eigen::Vector3d u = plane_normal.unitOrthogonal(), v = plane_normal.cross(u);
+      const double phi = rng->Uniform(0.0, 2.0 * M_PI);
+      return Rigid3d(r, shift * (std::cos(phi) * u + std::sin(phi) * v));
+    }
   }
   return Rigid3d();
 }
@@ -68,12 +76,20 @@ Status Fail(SyntheticWorld* world, StatusCode code, const std::string& message) 
   return Status(code, message);
 }
 
-// ClassifyRays on the written rays of one view.
-Status VerifyClass(const std::vector<Ray>& rays, CameraClass expected, const char* view) {
+// ClassifyRays on the written rays of one view. Without a class (coplanar rays), ClassifyRays must report
+// them as degenerate.
+Status VerifyClass(const std::vector<Ray>& rays, std::optional<CameraClass> expected_class, const char* view) {
   ClassifyOptions options;
   options.tolerance = kVerifyClassTolerance;
   RayClassification c;
   const Status s = ClassifyRays(rays, options, &c);
+  if (!expected_class.has_value()) {
+    if (s.code() == StatusCode::kDegenerate) return Status::Ok();
+    return Status(StatusCode::kDegenerate, std::string(view) + " rays should have no class (all in one plane), but " +
+                                               (s.ok() ? std::string("are of class ") + CameraClassName(c.camera_class)
+                                                       : s.ToString()));
+  }
+  const CameraClass expected = *expected_class;
   if (!s.ok()) {
     return Status(StatusCode::kDegenerate, std::string(view) + " rays cannot be classified as " +
                                                CameraClassName(expected) + ": " + s.message());
@@ -121,7 +137,11 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
   const std::shared_ptr<const WorldCamera> camera = family->make_camera(options, &camera_rng);
   CHECK(camera != nullptr && camera->camera_class() == family->camera_class) << family->name;
 
-  const Rigid3d pose = DrawMotion(options, &motion_rng);
+  // Cameras whose rays lie in one plane n . X = plane_offset (glc_epi).
+  const std::optional<Eigen::Vector4d> ray_plane = camera->RayPlane();
+  const Eigen::Vector3d ray_plane_n = ray_plane ? Eigen::Vector3d(ray_plane->head<3>()) : Eigen::Vector3d::UnitY();
+  const double ray_plane_offset = ray_plane ? (*ray_plane)(3) : 0.0;
+  const Rigid3d pose = DrawMotion(options, ray_plane_n, &motion_rng);
   const Rigid3d c = options.random_local_frames
                         ? Rigid3d(motion_rng.UniformRotation(), motion_rng.NormalVector3(1.0))
                         : camera->DefaultCanonicalFromLocal();
@@ -134,7 +154,56 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
                                       : point_rng.UnitVector3();
   const Eigen::Vector3d plane_u = plane_n.unitOrthogonal(), plane_v = plane_n.cross(plane_u);
   const double plane_d = 0.5 * (options.min_depth + options.max_depth);
+  // Where both views of a RayPlane camera see points (view-1 camera frame): view 2's plane is
+  // n . (R X + t) = d, i.e. (R^T n) . X = d - n . t. The whole plane if the motion keeps it, else the line
+  // line_point + s line_direction (line_point the point nearest the origin), |X| in [min, max] for
+  // |s| in [line_s_min, line_s_max].
+  bool on_whole_plane = false;
+  Eigen::Vector3d line_point = Eigen::Vector3d::Zero(), line_direction = Eigen::Vector3d::UnitX();
+  double line_s_min = 0.0, line_s_max = 0.0;
+  if (ray_plane) {
+    const Eigen::Vector3d n2 = pose.rotation.transpose() * ray_plane_n;
+    const double d2 = ray_plane_offset - ray_plane_n.dot(pose.translation);
+    const Eigen::Vector3d cross = ray_plane_n.cross(n2);
+    constexpr double kParallel = 1e-12;
+    if (cross.norm() <= kParallel) {
+      if (std::abs(d2 - ray_plane_offset) > kParallel * (1.0 + std::abs(ray_plane_offset))) {
+        return Fail(world, StatusCode::kNoSolution,
+                    std::string("family ") + family->name + ", motion " + WorldMotionName(options.motion) +
+                        ": the motion moves the plane of the rays parallel to itself, so no scene point is seen by "
+                        "both views");
+      }
+      on_whole_plane = true;
+    } else {
+      line_direction = cross.normalized();
+      Eigen::Matrix3d a;
+      a.row(0) = ray_plane_n.transpose();
+      a.row(1) = n2.transpose();
+      a.row(2) = line_direction.transpose();
+      line_point = a.colPivHouseholderQr().solve(Eigen::Vector3d(ray_plane_offset, d2, 0.0));
+      const double r2 = line_point.squaredNorm();
+      if (r2 > options.max_depth * options.max_depth) {
+        return Fail(world, StatusCode::kNoSolution,
+                    std::string("family ") + family->name + ", motion " + WorldMotionName(options.motion) +
+                        ": the planes of the rays of the two views meet in a line " +
+                        std::to_string(std::sqrt(r2)) + " m from the camera, beyond max_depth; only its points are "
+                        "seen by both views (try another seed, --motion=in_plane or a larger max_depth)");
+      }
+      line_s_min = std::sqrt(std::max(0.0, options.min_depth * options.min_depth - r2));
+      line_s_max = std::sqrt(options.max_depth * options.max_depth - r2);
+    }
+  }
   auto draw_point = [&](Random* rng) -> Eigen::Vector3d {
+    if (ray_plane && on_whole_plane) {
+      const Eigen::Vector3d u = ray_plane_n.unitOrthogonal(), v = ray_plane_n.cross(u);
+      const double phi = rng->Uniform(0.0, 2.0 * M_PI);
+      const double r = rng->Uniform(options.min_depth, options.max_depth);
+      return ray_plane_offset * ray_plane_n + r * (std::cos(phi) * u + std::sin(phi) * v);
+    }
+    if (ray_plane) {
+      const double s = rng->Uniform(line_s_min, line_s_max);
+      return line_point + RandomSign(rng) * s * line_direction;
+    }
     if (options.planar_scene) {
       const double half = kPlaneHalfWidth * plane_d;
       const double a = rng->Uniform(-half, half), b = rng->Uniform(-half, half);
@@ -150,10 +219,12 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
       return true;
     }
     const Eigen::Vector3d d = clean.direction.normalized();
-    const Eigen::Vector3d u = d.unitOrthogonal(), v = d.cross(u);
+    // Within the plane of a RayPlane camera: one axis only.
+    const Eigen::Vector3d u = ray_plane ? Eigen::Vector3d(ray_plane_n.cross(d).normalized()) : d.unitOrthogonal();
+    const Eigen::Vector3d v = d.cross(u);
     const double sigma = options.noise_rad * (point - clean.origin).norm();
     for (int k = 0; k < kNoiseRetries; ++k) {
-      const double du = noise_rng.Normal(), dv = noise_rng.Normal();
+      const double du = noise_rng.Normal(), dv = ray_plane ? 0.0 : noise_rng.Normal();
       if (camera->RayThrough(point + sigma * (du * u + dv * v), &clean, &noise_rng, out)) return true;
     }
     return false;
@@ -199,7 +270,12 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
                   "could place only " + std::to_string(w.rays1.size()) + " of " + std::to_string(n) +
                       " correspondences in view of both views after " + std::to_string(max_attempts) +
                       " scene points (family " + family->name + ", motion " + WorldMotionName(options.motion) +
-                      "): widen the field of view, reduce the rotation or translation, or change the depth range");
+                      "): widen the field of view, reduce the rotation or translation, or change the depth range" +
+                      (ray_plane && !on_whole_plane
+                           ? std::string("; the rays lie in one plane, so both views see only the points of the "
+                                         "line where their planes meet, and it is out of view (try another seed "
+                                         "or --motion=in_plane)")
+                           : std::string()));
     }
     const Eigen::Vector3d x1 = draw_point(&point_rng);
     const Eigen::Vector3d x2 = pose * x1;

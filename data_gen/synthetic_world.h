@@ -20,6 +20,7 @@
 //    X2 = R X1 + t (shared/RAYFILE.md), as written to the truth file.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,8 @@ struct SyntheticWorld {
   // The options as used: family parameters left at 0 are filled with the family's defaults.
   WorldOptions options;
   const WorldFamily* family = nullptr;
-  CameraClass camera_class = CameraClass::kNonCentral;
+  // The family's Sturm class; std::nullopt for glc_epi (no class: the pose is not estimable).
+  std::optional<CameraClass> camera_class;
   std::shared_ptr<const WorldCamera> camera;  // in the camera (canonical) frame
 
   Rigid3d canonical_cam2_from_cam1;  // X2_can = R X1_can + t
@@ -70,9 +72,15 @@ struct SyntheticWorld {
 // Generates the world. Returns OK, or
 //  - kInvalidArgument: options.IsValid fails (the message says why);
 //  - kNoSolution: not enough points could be placed in view of both views (e.g. a narrow field of
-//    view and a large rotation), with how many were placed;
+//    view and a large rotation), with how many were placed; for glc_epi also when the two views' planes
+//    of rays are parallel but distinct, or meet farther away than max_depth;
 //  - kDegenerate: options.verify_class is set and ClassifyRays assigns the rays of a view another
-//    class than the family's (e.g. too few rig cameras see a planar scene).
+//    class than the family's (e.g. too few rig cameras see a planar scene), or, for a family without
+//    a class (glc_epi), does not report them as degenerate.
+// Scene points of a camera with a RayPlane (glc_epi): if the motion keeps the plane (in_plane), points of
+// the plane at distance [min_depth, max_depth] from the camera frame's origin (uniform direction in the
+// plane, uniform distance); otherwise points of the line where the plane of view 1 meets that of view 2,
+// at distance [min_depth, max_depth] (uniform along the line). Noise displaces them within the plane.
 // *world is complete on success and reset to a default SyntheticWorld on failure. Never aborts.
 Status GenerateWorld(const WorldOptions& options, SyntheticWorld* world);
 

@@ -49,8 +49,15 @@ class WorldCamera {
  public:
   virtual ~WorldCamera() = default;
 
-  // The Sturm class of every ray set this camera produces (if it has enough rays).
-  virtual CameraClass camera_class() const = 0;
+  // The Sturm class of every ray set this camera produces (if it has enough rays); std::nullopt for a
+  // degenerate camera that has none (the EPI GLC, data_gen/epi_camera.h: all rays in one plane).
+  virtual std::optional<CameraClass> camera_class() const = 0;
+
+  // The plane (n, d), n unit, n . X = d in the camera frame, that every ray of the camera lies in, for
+  // cameras whose rays are all coplanar (the EPI GLC); std::nullopt for the others. GenerateWorld then
+  // draws the scene points where both views can see them (on that plane or on the line where the two
+  // views' planes meet) and displaces points for noise within the plane.
+  virtual std::optional<Eigen::Vector4d> RayPlane() const { return std::nullopt; }
 
   // The ray through `point` (camera frame). Free choices (which rig camera or mirror sees the
   // point, where on an axis the ray starts) are drawn from rng, unless `reuse` is given: then they
@@ -85,6 +92,10 @@ class WorldCamera {
   // (camera/camera_file.h); nullptr if there is none. Its local frame is the frame of
   // DefaultCanonicalFromLocal.
   virtual const CameraModel* camera_model() const { return nullptr; }
+  // The camera file (camera/camera_file.h) of a camera that has one but no camera/ model to write it from
+  // (the EPI GLC: a "glc" file that GlcModel, and so ReadCameraFile, refuses as degenerate); std::nullopt
+  // for the others. Its local frame is the frame of DefaultCanonicalFromLocal.
+  virtual std::optional<std::string> CameraFileJson() const { return std::nullopt; }
 };
 
 // A set of pinholes, each with a centre, an orientation and a circular field of view: one pinhole
@@ -103,7 +114,7 @@ class PinholeSetCamera : public WorldCamera {
   // pinhole's frame, relative to the principal point.
   PinholeSetCamera(CameraClass camera_class, std::vector<PinholeElement> elements, double focal_px = 0.0);
 
-  CameraClass camera_class() const override { return camera_class_; }
+  std::optional<CameraClass> camera_class() const override { return camera_class_; }
   // A pinhole that sees the point (|point - centre| >= kWorldMinClearance and inside its field of
   // view), drawn uniformly among those that do; with `reuse`, the pinhole whose centre is nearest
   // reuse->origin.
@@ -131,7 +142,7 @@ class OrthographicCamera : public WorldCamera {
  public:
   explicit OrthographicCamera(double image_plane_z) : image_plane_z_(image_plane_z) {}
 
-  CameraClass camera_class() const override { return CameraClass::kCentralInfinite; }
+  std::optional<CameraClass> camera_class() const override { return CameraClass::kCentralInfinite; }
   // Origin (x, y, image_plane_z), direction +e3; `reuse` and rng are not needed.
   bool RayThrough(const Eigen::Vector3d& point, const Ray* reuse, Random* rng, Ray* ray) const override;
   std::optional<Eigen::Vector3d> PreferredViewDirection() const override { return Eigen::Vector3d::UnitZ(); }
@@ -155,7 +166,7 @@ class SyntheticCameraAdapter : public WorldCamera {
   SyntheticCameraAdapter(const SyntheticCamera& camera, double exact_w, double max_origin_distance)
       : camera_(camera), exact_w_(exact_w), max_origin_distance_(max_origin_distance) {}
 
-  CameraClass camera_class() const override { return camera_.camera_class; }
+  std::optional<CameraClass> camera_class() const override { return camera_.camera_class; }
   // SyntheticCamera::RayThrough (which keeps points 0.3 m from the slits, the axis and the origin),
   // within max_origin_distance.
   bool RayThrough(const Eigen::Vector3d& point, const Ray* reuse, Random* rng, Ray* ray) const override;

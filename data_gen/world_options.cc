@@ -43,13 +43,14 @@ const char* WorldMotionName(WorldMotion motion) {
     case WorldMotion::kSameInfiniteAxis: return "same_infinite_axis";
     case WorldMotion::kPureRotation: return "pure_rotation";
     case WorldMotion::kPureTranslation: return "pure_translation";
+    case WorldMotion::kInPlane: return "in_plane";
   }
   return "unknown";
 }
 
 std::optional<WorldMotion> WorldMotionFromName(const std::string& name) {
   for (const WorldMotion m : {WorldMotion::kGeneric, WorldMotion::kCoincidentAxes, WorldMotion::kSameInfiniteAxis,
-                              WorldMotion::kPureRotation, WorldMotion::kPureTranslation}) {
+                              WorldMotion::kPureRotation, WorldMotion::kPureTranslation, WorldMotion::kInPlane}) {
     if (name == WorldMotionName(m)) return m;
   }
   return std::nullopt;
@@ -64,8 +65,9 @@ bool WorldOptions::IsValid(std::string* error) const {
   }
   if (!MotionAppliesTo(motion, f->camera_class)) {
     return Fail(std::string("motion ") + WorldMotionName(motion) + " does not apply to family " + f->name + " (" +
-                    CameraClassName(f->camera_class) + "): coincident_axes needs an axial-finite family, "
-                    "same_infinite_axis an axial-infinite one",
+                    WorldClassName(f->camera_class) + "): coincident_axes needs an axial-finite family, "
+                    "same_infinite_axis an axial-infinite one, in_plane a family whose rays lie in one plane "
+                    "(glc_epi), and pure_translation moves that plane off itself",
                 error);
   }
   if (num_correspondences < 1 || num_correspondences > kMaxCorrespondences) {

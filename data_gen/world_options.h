@@ -28,10 +28,17 @@ enum class WorldMotion {
   kPureRotation,
   // R = I, t as kGeneric. For axial-infinite cameras this keeps the infinite axis (like
   // kSameInfiniteAxis); for an axial camera the axes are parallel, which is not degenerate.
+  // Not for glc_epi (it moves the rays' plane off itself: no point is seen by both views).
   kPureTranslation,
+  // glc_epi only (a camera whose rays lie in one plane, WorldCamera::RayPlane): rotation about the
+  // plane's normal, angle as kGeneric with a random sign, plus a translation in the plane, uniform
+  // direction, |t| as kGeneric. This is Bolles & Baker's epipolar-plane motion: both views keep the
+  // plane, so every point of it in view is seen twice (under the other motions only the points of the
+  // line where the two views' planes meet are).
+  kInPlane,
 };
 
-// "generic", "coincident_axes", "same_infinite_axis", "pure_rotation", "pure_translation".
+// "generic", "coincident_axes", "same_infinite_axis", "pure_rotation", "pure_translation", "in_plane".
 const char* WorldMotionName(WorldMotion motion);
 std::optional<WorldMotion> WorldMotionFromName(const std::string& name);
 
@@ -49,6 +56,7 @@ struct WorldOptions {
   // Fraction of correspondences (rounded to the nearest count) whose view-2 ray is replaced by a
   // ray of the camera through another scene point, at least kMinOutlierAngleRad away from the
   // true one as seen from the ray's origin.
+  // For glc_epi (rays in one plane) the displacement is within the plane, along one axis only.
   double outlier_ratio = 0.0;
   double min_rotation_deg = 0.0;
   double max_rotation_deg = 30.0;

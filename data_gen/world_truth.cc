@@ -1,11 +1,14 @@
 #include "data_gen/world_truth.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
+#include "data_gen/epi_camera.h"
 #include "data_gen/number_text.h"
 #include "ncsfm/camera/camera_file.h"
 #include "ncsfm/camera/camera_model.h"
@@ -128,6 +131,41 @@ void AppendPretty(const Json& j, int indent, std::string* out) {
 
 std::string Join(const std::string& prefix, const char* suffix) { return prefix + suffix; }
 
+// The truth of a world whose family has no Sturm class (glc_epi): the keys of a calibration result, in its
+// order, with camera_class and essential_size null, the motion the data were made with, and
+// "pose_estimable": false with the "degeneracy" (world_truth.h).
+bool FormatNotEstimableTruth(const SyntheticWorld& world, std::string* text, std::string* error) {
+  if (!world.cam2_from_cam1.rotation.allFinite() || !world.cam2_from_cam1.translation.allFinite() ||
+      !std::isfinite(world.rms_angular_noise_rad)) {
+    *error = "the ground truth has a non-finite value";
+    return false;
+  }
+  const std::vector<int> inliers = world.InlierIndices();
+  Json j;
+  j["format"] = 1;
+  j["camera_class"] = nullptr;
+  j["essential_size"] = nullptr;
+  j["rotation"] = MatrixJson(world.cam2_from_cam1.rotation);
+  j["translation"] = VectorJson(world.cam2_from_cam1.translation);
+  j["num_correspondences"] = world.rays1.size();
+  j["num_inliers"] = inliers.size();
+  j["inliers"] = inliers;
+  j["rms_angular_error_deg"] = world.rms_angular_noise_rad * kRadToDeg;
+  j["pose_estimable"] = false;
+  j["degeneracy"] = kCoplanarRaysDegeneracy;
+  j["version"] = std::string("ncsfm_datagen ") + NCSFM_DATAGEN_VERSION;
+  j["message"] = std::string("ground truth: family ") + world.options.family + " (no Sturm class), motion " +
+                 WorldMotionName(world.options.motion) + ", " + std::to_string(inliers.size()) + " of " +
+                 std::to_string(world.rays1.size()) +
+                 " correspondences are inliers; the relative pose is not estimable from these rays (rotation "
+                 "and translation are the motion the data were made with); rms_angular_error_deg is the noise "
+                 "drawn";
+  text->clear();
+  AppendPretty(j, 0, text);
+  *text += "\n";
+  return true;
+}
+
 }  // namespace
 
 std::string WorldCommandLine(const WorldOptions& o) {
@@ -153,16 +191,18 @@ std::string WorldCommandLine(const WorldOptions& o) {
 }
 
 CalibrationResult MakeTruthResult(const SyntheticWorld& world) {
+  CHECK(world.camera_class.has_value()) << "family " << world.options.family
+                                        << " has no Sturm class and no calibration result (FormatTruthJson)";
   CalibrationResult r;
-  r.SetCameraClass(world.camera_class);
+  r.SetCameraClass(*world.camera_class);
   r.set_cam2_from_cam1(world.cam2_from_cam1);
   r.num_correspondences = static_cast<int>(world.rays1.size());
   r.inliers = world.InlierIndices();
   r.num_inliers = static_cast<int>(r.inliers.size());
   r.rms_angular_error_deg = world.rms_angular_noise_rad * kRadToDeg;
-  r.translation_scale_observable = IsScaleObservable(world.camera_class);
+  r.translation_scale_observable = IsScaleObservable(*world.camera_class);
   const double w = world.camera != nullptr ? world.camera->xslit_w() : 0.0;
-  r.unobservable = UnobservableComponents(world.camera_class, world.options.motion, w);
+  r.unobservable = UnobservableComponents(*world.camera_class, world.options.motion, w);
   if (world.camera_class == CameraClass::kXSlitFiniteFinite ||
       world.camera_class == CameraClass::kXSlitFiniteInfinite) {
     const double y = world.camera->xslit_y();
@@ -170,7 +210,7 @@ CalibrationResult MakeTruthResult(const SyntheticWorld& world) {
   }
   r.version = std::string("ncsfm_datagen ") + NCSFM_DATAGEN_VERSION;
   r.message = std::string("ground truth: family ") + world.options.family + " (" +
-              CameraClassName(world.camera_class) + "), motion " + WorldMotionName(world.options.motion) + ", " +
+              CameraClassName(*world.camera_class) + "), motion " + WorldMotionName(world.options.motion) + ", " +
               std::to_string(r.num_inliers) + " of " + std::to_string(r.num_correspondences) +
               " correspondences are inliers; rms_angular_error_deg is the noise drawn";
   return r;
@@ -182,7 +222,11 @@ bool FormatTruthJson(const SyntheticWorld& world, std::string* json, std::string
     return false;
   }
   std::string text;
-  if (!FormatCalibrationResult(MakeTruthResult(world), &text, error)) return false;
+  if (world.camera_class.has_value()) {
+    if (!FormatCalibrationResult(MakeTruthResult(world), &text, error)) return false;
+  } else if (!FormatNotEstimableTruth(world, &text, error)) {
+    return false;
+  }
   const std::string kEnd = "\n}\n";
   if (text.size() < kEnd.size() || text.compare(text.size() - kEnd.size(), kEnd.size(), kEnd) != 0) {
     *error = "unexpected layout of FormatCalibrationResult's output (no closing brace)";
@@ -214,11 +258,16 @@ RayCorrespondences WorldRayCorrespondences(const SyntheticWorld& world) {
   RayCorrespondences data;
   data.rays1 = world.rays1;
   data.rays2 = world.rays2;
-  data.metadata = {{"units", "m"},
-                   {"camera", CameraFamilyName(world.camera_class)},
-                   {"camera_class", CameraClassName(world.camera_class)},
-                   {"family", world.options.family},
-                   {"source", WorldCommandLine(world.options)}};
+  if (world.camera_class.has_value()) {
+    data.metadata = {{"units", "m"},
+                     {"camera", CameraFamilyName(*world.camera_class)},
+                     {"camera_class", CameraClassName(*world.camera_class)}};
+  } else {
+    // No class hint: there is none to give.
+    data.metadata = {{"units", "m"}, {"camera_class", "none"}, {"degeneracy", kCoplanarRaysDegeneracy}};
+  }
+  data.metadata.push_back({"family", world.options.family});
+  data.metadata.push_back({"source", WorldCommandLine(world.options)});
   return data;
 }
 
@@ -227,7 +276,13 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
   matches->clear();
   matches->pixels1 = world.pixels1;
   matches->pixels2 = world.pixels2;
-  if (const CameraModel* model = world.camera != nullptr ? world.camera->camera_model() : nullptr) {
+  if (const auto* epi = dynamic_cast<const EpiGlcCamera*>(world.camera.get())) {
+    matches->metadata = {{"pixel_model", "camera model glc (the camera file PREFIX" + std::string(kCameraFileSuffix) +
+                                             ", an EPI GLC, which ncsfm refuses as degenerate); its ray of a pixel "
+                                             "is the written ray, in the model's frame"},
+                         {"image_size_px",
+                          std::to_string(epi->params().width) + " " + std::to_string(epi->params().height)}};
+  } else if (const CameraModel* model = world.camera != nullptr ? world.camera->camera_model() : nullptr) {
     matches->metadata = {{"pixel_model", "camera model " + model->model_name() + " (the camera file PREFIX" +
                                              kCameraFileSuffix + "); its ray of a pixel is the written ray, in "
                                              "the model's frame"},
@@ -245,7 +300,9 @@ bool WorldPixelMatches(const SyntheticWorld& world, PixelMatches* matches) {
 bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix, std::string* path,
                           std::string* error) {
   const CameraModel* model = world.camera != nullptr ? world.camera->camera_model() : nullptr;
-  if (model == nullptr) {
+  const std::optional<std::string> text =
+      world.camera != nullptr ? world.camera->CameraFileJson() : std::optional<std::string>();
+  if (model == nullptr && !text.has_value()) {
     *error = "family " + world.options.family + ": no camera model, so no camera file";
     return false;
   }
@@ -254,7 +311,10 @@ bool WriteWorldCameraFile(const SyntheticWorld& world, const std::string& prefix
     return false;
   }
   const std::string camera_path = Join(prefix, kCameraFileSuffix);
-  if (!WriteCameraFile(camera_path, *model, error)) return false;
+  if (model != nullptr ? !WriteCameraFile(camera_path, *model, error)
+                       : !WriteFileAtomically(camera_path, *text, error)) {
+    return false;
+  }
   *path = camera_path;
   return true;
 }
@@ -279,7 +339,7 @@ bool WriteWorldFiles(const SyntheticWorld& world, const std::string& prefix, boo
     const std::string matches_path = Join(prefix, ".matches");
     if (!WriteMatchFile(matches_path, matches, error)) return false;
     paths->matches = matches_path;
-    if (world.camera->camera_model() != nullptr &&
+    if ((world.camera->camera_model() != nullptr || world.camera->CameraFileJson().has_value()) &&
         !WriteWorldCameraFile(world, prefix, &paths->camera, error)) {
       return false;
     }

@@ -4,7 +4,8 @@
 // The files of a synthetic world:
 //   PREFIX.rays        the correspondences (shared/RAYFILE.md, io/ray_file.h), with metadata
 //                      `# units: m`, `# camera: <family hint>`, `# camera_class: <detailed class>`,
-//                      `# family: <world family>`, `# source: ncsfm_datagen <arguments>`;
+//                      `# family: <world family>`, `# source: ncsfm_datagen <arguments>` (glc_epi: no
+//                      `camera` hint, `# camera_class: none` and `# degeneracy: <kCoplanarRaysDegeneracy>`);
 //   PREFIX.truth.json  the ground truth, shaped like the calibration tool's result (io/result_json.h)
 //                      so that result and truth compare key by key, plus a "generator" object;
 //   PREFIX.matches     (optional, families with a pixel model) the pixels of the rays (io/match_file.h);
@@ -24,6 +25,11 @@
 
 namespace ncsfm {
 
+// The "degeneracy" of a family without a Sturm class (glc_epi), in its truth file and ray-file metadata.
+inline constexpr const char* kCoplanarRaysDegeneracy =
+    "coplanar rays (EPI): all rays of each view lie in one plane, every line of that plane meets them all, so the "
+    "camera has no Sturm class and two views do not determine the relative pose";
+
 // Suffix of the camera file: PREFIX.camera.json.
 inline constexpr const char* kCameraFileSuffix = ".camera.json";
 
@@ -40,6 +46,7 @@ std::string WorldCommandLine(const WorldOptions& options);
 // the inliers and both views); translation_scale_observable = IsScaleObservable(class);
 // unobservable = UnobservableComponents(class, motion, W); xslit = {W, Y, W, Y} for x-slit classes
 // (the same camera in both views, WorldCamera::xslit_w/xslit_y conventions); version; message.
+// Only for worlds of a family with a Sturm class (CHECK-fails otherwise: see FormatTruthJson).
 CalibrationResult MakeTruthResult(const SyntheticWorld& world);
 
 // FormatCalibrationResult(MakeTruthResult(world)) with one more key at the end, "generator":
@@ -48,6 +55,19 @@ CalibrationResult MakeTruthResult(const SyntheticWorld& world);
 //    "canonical_from_local" and "canonical_cam2_from_cam1" ({"rotation", "translation"}),
 //    "camera" (WorldCamera::Parameters, camera frame)}.
 // ReadCalibrationResult reads the file (it ignores unknown keys).
+//
+// A family without a Sturm class (glc_epi) has no calibration result: ncsfm_calibrate fails on its data
+// (exit 1, naming the degeneracy). RAYFILE.md has no key for that, so its truth has the result's keys in
+// the same order, with
+//   "camera_class": null, "essential_size": null      (there is no class)
+//   "rotation", "translation"                         the motion the data were made with (X2 = R X1 + t,
+//                                                     local frames), NOT estimable from them
+//   "num_correspondences", "num_inliers", "inliers", "rms_angular_error_deg"   as for the others
+//   "pose_estimable": false                           written only for such families (absent = true)
+//   "degeneracy": kCoplanarRaysDegeneracy
+//   "version", "message", "generator"                 as for the others
+// and no camera_class_detail, translation_scale_observable, unobservable or xslit. ReadCalibrationResult
+// refuses it (camera_class is not a string): it is not a result the tool can produce.
 bool FormatTruthJson(const SyntheticWorld& world, std::string* json, std::string* error);
 
 // The rays with their metadata, ready for WriteRayFile.

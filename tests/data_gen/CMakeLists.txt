@@ -3,6 +3,7 @@ ncsfm_add_test(NAME number_text SRCS number_text_test.cc LINK_LIBS ncsfm_datagen
 ncsfm_add_test(NAME world_options SRCS world_options_test.cc LINK_LIBS ncsfm_datagen_lib)
 ncsfm_add_test(NAME world_camera SRCS world_camera_test.cc LINK_LIBS ncsfm_datagen_lib)
 ncsfm_add_test(NAME model_camera SRCS model_camera_test.cc LINK_LIBS ncsfm_datagen_lib)
+ncsfm_add_test(NAME epi_camera SRCS epi_camera_test.cc LINK_LIBS ncsfm_datagen_lib)
 ncsfm_add_test(NAME spherical_mirror SRCS spherical_mirror_test.cc LINK_LIBS ncsfm_datagen_lib)
 ncsfm_add_test(NAME families SRCS families_test.cc LINK_LIBS ncsfm_datagen_lib)
 ncsfm_add_test(NAME synthetic_world SRCS synthetic_world_test.cc LINK_LIBS ncsfm_datagen_lib)

@@ -49,10 +49,15 @@ inline double EpipolarResidual(const Rigid3d& cam2_from_cam1, const Ray& ray1, c
                                               Ray(ray2.origin, ray2.direction.normalized()).ToPlucker()));
 }
 
+// Default options of a family and seed. A family without a Sturm class (glc_epi, rays in one plane) gets
+// its own motion, in_plane, under which every seed gives a 2-D scene (under the generic motion its
+// points are on one line, if the views' planes meet in view: tested on their own).
 inline WorldOptions Options(const std::string& family, uint64_t seed) {
   WorldOptions o;
   o.family = family;
   o.seed = seed;
+  const WorldFamily* f = FindWorldFamily(family);
+  if (f != nullptr && !f->camera_class.has_value()) o.motion = WorldMotion::kInPlane;
   return o;
 }
 

@@ -53,6 +53,12 @@ TEST_P(FamilyTest, DetectedClassIsTheFamilysClass) {
     for (const std::vector<Ray>* rays : {&w.rays1, &w.rays2}) {
       RayClassification c;
       const Status s = ClassifyRays(*rays, ClassifyOptions(), &c);
+      if (!family().camera_class.has_value()) {
+        // glc_epi: no class; the classifier names the coplanarity.
+        EXPECT_EQ(s.code(), StatusCode::kDegenerate) << s.ToString();
+        EXPECT_THAT(s.message(), HasSubstr("one plane"));
+        continue;
+      }
       ASSERT_TRUE(s.ok()) << s.ToString();
       EXPECT_EQ(c.camera_class, family().camera_class) << "seed " << seed << ": " << c.description;
     }
@@ -65,7 +71,14 @@ TEST_P(FamilyTest, NoisyRaysStayExactlyInTheClass) {
   const SyntheticWorld w = World(7, kNoiseRad);
   for (const std::vector<Ray>* rays : {&w.rays1, &w.rays2}) {
     RayClassification c;
-    ASSERT_TRUE(ClassifyRays(*rays, strict, &c).ok());
+    const Status s = ClassifyRays(*rays, strict, &c);
+    if (!family().camera_class.has_value()) {
+      // glc_epi: the noisy rays stay exactly in the camera's plane (y = 0 of the camera frame).
+      EXPECT_EQ(s.code(), StatusCode::kDegenerate) << s.ToString();
+      EXPECT_THAT(s.message(), HasSubstr("one plane"));
+      continue;
+    }
+    ASSERT_TRUE(s.ok()) << s.ToString();
     EXPECT_EQ(c.camera_class, family().camera_class) << c.description;
     EXPECT_LT(c.fit_residual, kVerifyClassTolerance);
   }
@@ -97,7 +110,11 @@ TEST(WorldFamilies, RegistryCoversEveryClassOnce) {
     EXPECT_TRUE(names.insert(f.name).second) << "duplicate " << f.name;
     EXPECT_FALSE(std::string(f.description).empty());
     EXPECT_EQ(FindWorldFamily(f.name), &f);
-    classes.insert(f.camera_class);
+    if (f.camera_class.has_value()) {
+      classes.insert(*f.camera_class);
+    } else {
+      EXPECT_STREQ(f.name, "glc_epi");  // the only family without a Sturm class
+    }
   }
   EXPECT_EQ(classes.size(), std::size(kAllCameraClasses));
   EXPECT_EQ(FindWorldFamily("no_such_family"), nullptr);
@@ -111,7 +128,24 @@ TEST(WorldFamilies, MotionsApplyToTheirClasses) {
     EXPECT_TRUE(MotionAppliesTo(WorldMotion::kPureTranslation, c));
     EXPECT_EQ(MotionAppliesTo(WorldMotion::kCoincidentAxes, c), c == CameraClass::kAxialFinite);
     EXPECT_EQ(MotionAppliesTo(WorldMotion::kSameInfiniteAxis, c), c == CameraClass::kAxialInfinite);
+    EXPECT_FALSE(MotionAppliesTo(WorldMotion::kInPlane, c));
   }
+  // No class (glc_epi, rays in one plane).
+  EXPECT_TRUE(MotionAppliesTo(WorldMotion::kGeneric, std::nullopt));
+  EXPECT_TRUE(MotionAppliesTo(WorldMotion::kPureRotation, std::nullopt));
+  EXPECT_TRUE(MotionAppliesTo(WorldMotion::kInPlane, std::nullopt));
+  EXPECT_FALSE(MotionAppliesTo(WorldMotion::kPureTranslation, std::nullopt));
+  EXPECT_FALSE(MotionAppliesTo(WorldMotion::kCoincidentAxes, std::nullopt));
+  EXPECT_FALSE(MotionAppliesTo(WorldMotion::kSameInfiniteAxis, std::nullopt));
+  WorldOptions o = Options("glc_epi", 0);
+  o.motion = WorldMotion::kPureTranslation;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("pure_translation moves that plane off itself"));
+  o = Options("rig", 0);
+  o.motion = WorldMotion::kInPlane;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("in_plane a family whose rays lie in one plane"));
 }
 
 TEST(WorldFamilies, FamilyParametersAreChecked) {
@@ -131,6 +165,7 @@ TEST(WorldFamilies, FamilyParametersAreChecked) {
       {"xslit", 3, 0.0, "num_cameras does not apply to family xslit"},
       {"spherical_mirror", 0, 30.0, "max_view_angle_deg does not apply"},
       {"rig", 65, 0.0, "num_cameras must be in [3, 64]"},
+      {"glc_epi", 1, 0.0, "num_cameras does not apply to family glc_epi"},
   };
   for (const Case& c : cases) {
     WorldOptions o = Options(c.family, 0);

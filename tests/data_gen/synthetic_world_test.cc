@@ -84,7 +84,7 @@ TEST_P(WorldTest, TruePoseSatisfiesTheConstraintAndRaysSeeThePoints) {
   const Rigid3d turned(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 3).normalized()) * w.cam2_from_cam1.rotation,
                        w.cam2_from_cam1.translation);
   EXPECT_GT(Median(InlierResiduals(w, turned)), kWrongPoseMedian);
-  if (IsScaleObservable(w.camera_class)) {
+  if (w.camera_class.has_value() && IsScaleObservable(*w.camera_class)) {
     EXPECT_GT(Median(InlierResiduals(w, wrong)), kWrongPoseMedian);
   }
 }
@@ -128,6 +128,12 @@ TEST_P(WorldTest, OutliersAreFlaggedAndMissTheirPoint) {
     outlier_residuals.push_back(EpipolarResidual(w.cam2_from_cam1, w.rays1[i], w.rays2[i]));
   }
   EXPECT_LT(Max(InlierResiduals(w, w.cam2_from_cam1)), kExactTol);
+  if (!w.camera_class.has_value()) {
+    // glc_epi under its in-plane motion: every ray of both views lies in the same plane and any two lines of
+    // a plane meet, so even the outliers satisfy the constraint exactly: the degeneracy itself.
+    EXPECT_LT(Max(outlier_residuals), kExactTol);
+    return;
+  }
   // Pure rotations of central cameras aside (E = 0), outliers break the constraint.
   EXPECT_GT(Median(outlier_residuals), kWrongPoseMedian);
 }

@@ -11,6 +11,7 @@
 
 #include "data_gen_test_util.h"
 #include "ncsfm/camera/camera_file.h"
+#include "ncsfm/camera/glc_classify.h"
 #include "ncsfm/camera/pixel_matches.h"
 #include "ncsfm/io/match_file.h"
 #include "ncsfm/io/ray_file.h"
@@ -70,6 +71,7 @@ void ExpectSameResult(const CalibrationResult& a, const CalibrationResult& b) {
 
 TEST_F(WorldTruthTest, FilesReadBackIdentically) {
   for (const WorldFamily& family : WorldFamilies()) {
+    if (!family.camera_class.has_value()) continue;  // glc_epi: no result to read back (EpiTruthSaysThe...)
     WorldOptions o = Options(family.name, 12);
     o.noise_rad = 1e-3;
     o.outlier_ratio = 0.1;
@@ -86,9 +88,9 @@ TEST_F(WorldTruthTest, FilesReadBackIdentically) {
     EXPECT_TRUE(SameRays(rays.rays1, w.rays1)) << family.name;
     EXPECT_TRUE(SameRays(rays.rays2, w.rays2)) << family.name;
     EXPECT_EQ(rays.units(), "m");
-    EXPECT_EQ(rays.camera_hint(), CameraFamilyName(family.camera_class));
+    EXPECT_EQ(rays.camera_hint(), CameraFamilyName(*family.camera_class));
     EXPECT_EQ(rays.source(), WorldCommandLine(w.options));
-    EXPECT_EQ(FindMetadata(rays.metadata, "camera_class"), CameraClassName(family.camera_class));
+    EXPECT_EQ(FindMetadata(rays.metadata, "camera_class"), CameraClassName(*family.camera_class));
     EXPECT_EQ(FindMetadata(rays.metadata, "family"), family.name);
 
     CalibrationResult truth;
@@ -311,6 +313,96 @@ TEST_F(WorldTruthTest, CameraFileAndMatchesReproduceTheRays) {
   local.random_local_frames = true;
   EXPECT_FALSE(WriteWorldCameraFile(Generate(local), Path("glc"), &path, &error));
   EXPECT_THAT(error, HasSubstr("random local frame"));
+}
+
+// glc_epi (no Sturm class): the truth has the result's keys, but no class and "pose_estimable": false; the
+// ray file gives no class hint; the camera file and the matches reproduce the rays; everything is
+// reproducible bit for bit.
+TEST_F(WorldTruthTest, EpiTruthSaysThePoseIsNotEstimable) {
+  for (const WorldMotion motion : {WorldMotion::kInPlane, WorldMotion::kGeneric}) {
+    SCOPED_TRACE(WorldMotionName(motion));
+    WorldOptions o = Options("glc_epi", 2);
+    o.motion = motion;
+    o.num_correspondences = 60;
+    o.noise_rad = 1e-3;
+    o.outlier_ratio = 0.1;
+    // Under the generic motion some seeds have the views' planes meet out of view (epi_camera_test): take
+    // the first seed that generates.
+    SyntheticWorld probe;
+    while (o.seed < 20 && !GenerateWorld(o, &probe).ok()) ++o.seed;
+    const SyntheticWorld w = Generate(o);
+    ASSERT_EQ(w.rays1.size(), 60u);
+    const std::string name = std::string("epi_") + WorldMotionName(motion);
+    const WorldFilePaths paths = Write(w, name, /*matches=*/true);
+    ASSERT_EQ(paths.camera, Path(name + ".camera.json"));
+
+    const Json truth = Json::parse(ReadAll(paths.truth));
+    EXPECT_EQ(truth["format"], 1);
+    EXPECT_TRUE(truth["camera_class"].is_null());
+    EXPECT_TRUE(truth["essential_size"].is_null());
+    EXPECT_EQ(truth["pose_estimable"], false);
+    EXPECT_THAT(truth["degeneracy"].get<std::string>(), HasSubstr("coplanar rays (EPI)"));
+    EXPECT_FALSE(truth.contains("camera_class_detail"));
+    EXPECT_FALSE(truth.contains("unobservable"));
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_TRUE(SameBits(truth["translation"][r].get<double>(), w.cam2_from_cam1.translation(r)));
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_TRUE(SameBits(truth["rotation"][r][k].get<double>(), w.cam2_from_cam1.rotation(r, k)));
+      }
+    }
+    EXPECT_EQ(truth["num_correspondences"], 60);
+    EXPECT_EQ(truth["num_inliers"], 54);
+    EXPECT_EQ(truth["inliers"].get<std::vector<int>>(), w.InlierIndices());
+    EXPECT_EQ(truth["generator"]["family"], "glc_epi");
+    EXPECT_EQ(truth["generator"]["motion"], WorldMotionName(motion));
+    // Not a calibration result: the reader refuses it.
+    CalibrationResult result;
+    std::string error;
+    EXPECT_FALSE(ReadCalibrationResult(paths.truth, &result, &error));
+    EXPECT_THAT(error, HasSubstr("camera_class"));
+
+    RayCorrespondences rays;
+    ASSERT_TRUE(ReadRayFile(paths.rays, &rays, &error)) << error;
+    EXPECT_TRUE(SameRays(rays.rays1, w.rays1));
+    EXPECT_FALSE(rays.camera_hint().has_value());
+    EXPECT_EQ(FindMetadata(rays.metadata, "camera_class"), "none");
+    EXPECT_THAT(FindMetadata(rays.metadata, "degeneracy").value_or(""), HasSubstr("coplanar rays (EPI)"));
+
+    // The camera file is a glc file that the reader refuses as an EPI; its generators and the matched
+    // pixels give the written rays.
+    EXPECT_EQ(ReadCameraFile(paths.camera, &error), nullptr);
+    EXPECT_THAT(error, HasSubstr("EPI"));
+    const Json camera = Json::parse(ReadAll(paths.camera));
+    ASSERT_EQ(camera["model"], "glc");
+    const Json& p = camera["params"];
+    GlcGenerators g;
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 4; ++k) g[i](k) = p["generators"][i][k].get<double>();
+    }
+    const double f = p["f"].get<double>(), cx = p["cx"].get<double>(), cy = p["cy"].get<double>();
+    PixelMatches m;
+    ASSERT_TRUE(ReadMatchFile(paths.matches, &m, &error)) << error;
+    ASSERT_EQ(m.pixels1.size(), w.rays1.size());
+    EXPECT_THAT(m.metadata[0].second, HasSubstr("camera model glc"));
+    for (std::size_t i = 0; i < m.pixels1.size(); ++i) {
+      for (const auto& [pixel, written] :
+           {std::make_pair(m.pixels1[i], rays.rays1[i]), std::make_pair(m.pixels2[i], rays.rays2[i])}) {
+        const Ray model_ray = GlcRayAt(g, (pixel.x() - cx) / f, (pixel.y() - cy) / f);
+        const Eigen::Vector3d d = written.direction.normalized();
+        EXPECT_LT((model_ray.direction.normalized() - d).norm(), 1e-9) << "row " << i;
+        const Eigen::Vector3d v = written.origin - model_ray.origin;
+        EXPECT_LT((v - v.dot(d) * d).norm(), 1e-9) << "row " << i;
+      }
+    }
+
+    // Bit for bit: the same options write the same bytes.
+    const WorldFilePaths again = Write(Generate(o), name + "_again", /*matches=*/true);
+    for (const auto& [a, b] : {std::make_pair(paths.rays, again.rays), std::make_pair(paths.truth, again.truth),
+                               std::make_pair(paths.matches, again.matches),
+                               std::make_pair(paths.camera, again.camera)}) {
+      EXPECT_EQ(ReadAll(a), ReadAll(b)) << a;
+    }
+  }
 }
 
 TEST_F(WorldTruthTest, WritingFailuresAreReported) {

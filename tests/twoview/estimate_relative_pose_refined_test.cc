@@ -57,7 +57,7 @@ TEST(RefineRelativePoseDeletionTest, SetsAsideTheMismatchThatFixesTheScale) {
   RefineOptions without_test;
   without_test.deletion_test_alpha = 0.0;
   RefineResult trusting;
-  ASSERT_TRUE(RefineRelativePose(without_test, rays1, rays2, world.camera_class, world.cam2_from_cam1, &trusting).ok());
+  ASSERT_TRUE(RefineRelativePose(without_test, rays1, rays2, world.camera_class.value(), world.cam2_from_cam1, &trusting).ok());
   ASSERT_TRUE(trusting.has_covariance);
   EXPECT_TRUE(trusting.rejected.empty());
   EXPECT_GT(TranslationChi2(trusting, world.cam2_from_cam1), 4.0 * kChi2Dof3Q999);
@@ -66,7 +66,7 @@ TEST(RefineRelativePoseDeletionTest, SetsAsideTheMismatchThatFixesTheScale) {
 
   RefineResult tested;
   ASSERT_TRUE(
-      RefineRelativePose(RefineOptions(), rays1, rays2, world.camera_class, world.cam2_from_cam1, &tested).ok());
+      RefineRelativePose(RefineOptions(), rays1, rays2, world.camera_class.value(), world.cam2_from_cam1, &tested).ok());
   ASSERT_TRUE(tested.has_covariance);
   EXPECT_EQ(tested.rejected, std::vector<int>{mismatch_index});
   EXPECT_LT(TranslationChi2(tested, world.cam2_from_cam1), kChi2Dof3Q999);
