@@ -218,6 +218,23 @@ std::optional<Family> FamilyFromName(const std::string& name) {
 
 CameraClass FamilyCameraClass(Family family) { return Info(family).camera_class; }
 
+std::optional<std::string> ExcludedFamilyReason(const std::string& name) {
+  if (name == "glc-epi" || name == "glc_epi") {
+    return std::string("the EPI GLC has all rays in one plane: no Sturm class, ClassifyRays reports the rays as "
+                       "degenerate and the relative pose is not estimable, so no method can be scored on it "
+                       "(ncsfm_datagen --family=glc_epi writes such data sets; ncsfm_calibrate refuses them)");
+  }
+  if (name == "glc-orthographic" || name == "glc_orthographic") {
+    return std::string("the orthographic GLC is central-infinite like 'orthographic', which covers it: only 4 of 7 "
+                       "pose components are observable (MATH.md §5)");
+  }
+  if (name == "glc-bilinear" || name == "glc_bilinear") {
+    return std::string("the bilinear GLC is non-central only nominally (no real line meets its rays): the 17-point "
+                       "system has a 5-D null space and there is no class-specific linear method");
+  }
+  return std::nullopt;
+}
+
 bool MakeTrial(Family family, const SceneParameters& parameters, uint64_t seed, Trial* trial, std::string* error) {
   if (Info(family).world_family != nullptr) return MakeWorldTrial(Info(family), parameters, seed, trial, error);
   Random rng(SplitMix64(seed));

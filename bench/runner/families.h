@@ -45,9 +45,14 @@ enum class Family {
 // Left out of the benchmark: the GLC orthographic (central-infinite like "orthographic": only 4 of 7 pose
 // components are observable, MATH.md §5), the GLC bilinear (non-central only nominally: a linear congruence
 // with no real transversal, the 17-point system has a 5-D null space and no class-specific linear method
-// exists) and the EPI GLC (all rays in one plane: no Sturm class, ClassifyRays reports it degenerate; only
-// motions within that plane give correspondences, and the rotation out of it and the translation along its
-// normal are unobservable; not a data_gen family either). See bench/runner/README.md.
+// exists) and the EPI GLC (data_gen glc_epi: all rays in one plane, no Sturm class, ClassifyRays reports
+// them degenerate and the relative pose is not estimable, so there is no error to score). Asking for them
+// by name (ExcludedFamilyReason) is an error that says why. See bench/runner/README.md.
+
+// Why a GLC family is deliberately not a benchmark family: for "glc-epi", "glc-orthographic" and
+// "glc-bilinear" (or their data_gen names glc_epi, glc_orthographic, glc_bilinear) a one-line reason;
+// std::nullopt for any other name.
+std::optional<std::string> ExcludedFamilyReason(const std::string& name);
 
 // All families, in table order.
 const std::vector<Family>& AllFamilies();

@@ -169,7 +169,9 @@ bool BuildConfig(SweepConfig* config, std::string* error) {
     for (const std::string& name : SplitList(preset.families)) {
       const std::optional<Family> family = FamilyFromName(name);
       if (!family) {
-        *error = "unknown family '" + name + "' (see --list)";
+        const std::optional<std::string> excluded = ExcludedFamilyReason(name);
+        *error = excluded ? "family '" + name + "' is not benchmarked: " + *excluded
+                          : "unknown family '" + name + "' (see --list)";
         return false;
       }
       config->families.push_back(*family);

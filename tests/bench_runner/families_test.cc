@@ -1,5 +1,7 @@
 #include "bench/runner/families.h"
 
+#include "data_gen/families.h"
+
 #include <cmath>
 #include <set>
 #include <string>
@@ -126,6 +128,25 @@ TEST(Families, CanonicalFrameGivesTheReducedForm) {
       }
     }
   }
+}
+
+// The GLC types left out of the benchmark are refused by name with the reason; the EPI because its pose is
+// not estimable. No benchmark family is among them.
+TEST(BenchFamilies, ExcludedFamiliesSayWhy) {
+  for (const char* name : {"glc-epi", "glc_epi"}) {
+    const std::optional<std::string> reason = ExcludedFamilyReason(name);
+    ASSERT_TRUE(reason.has_value()) << name;
+    EXPECT_NE(reason->find("not estimable"), std::string::npos) << *reason;
+    EXPECT_FALSE(FamilyFromName(name).has_value());
+  }
+  EXPECT_TRUE(ExcludedFamilyReason("glc-bilinear").has_value());
+  EXPECT_TRUE(ExcludedFamilyReason("glc-orthographic").has_value());
+  EXPECT_FALSE(ExcludedFamilyReason("no-such-family").has_value());
+  for (Family family : AllFamilies()) EXPECT_FALSE(ExcludedFamilyReason(FamilyName(family)).has_value());
+  // glc_epi is a data_gen family without a Sturm class.
+  const WorldFamily* epi = FindWorldFamily("glc_epi");
+  ASSERT_NE(epi, nullptr);
+  EXPECT_FALSE(epi->camera_class.has_value());
 }
 
 }  // namespace
