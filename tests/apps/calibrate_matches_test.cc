@@ -96,6 +96,46 @@ INSTANTIATE_TEST_SUITE_P(Families, CalibrateMatches,
                          ::testing::Values("fisheye", "generic_grid_fisheye", "pinhole_rig"),
                          [](const auto& info) { return std::string(info.param); });
 
+// An EPI GLC data set from ncsfm_datagen (issue 8's "coplanar rays (EPI)", through data_gen): no pose is
+// defined. From the rays the tool fails (exit 1) naming the coplanarity; from the pixel matches it refuses
+// the camera file (exit 2: the model cannot be built) naming the EPI. Never a result file.
+TEST(CalibrateEpi, DataGenEpiDataSetIsRefusedNamingTheDegeneracy) {
+  for (const char* motion : {"in_plane", "generic"}) {
+    SCOPED_TRACE(motion);
+    const std::string prefix = TempDir() + "/epi_" + motion;
+    // Under the generic motion a seed may have the views' planes meet out of view: take the first that works.
+    CommandResult gen;
+    for (int seed = 1; seed < 20; ++seed) {
+      gen = RunCommand(std::string(NCSFM_DATAGEN_BIN) + " --family=glc_epi --motion=" + motion +
+                       " --num_correspondences=80 --noise_px=1 --matches --outlier_ratio=0.1 --seed=" +
+                       std::to_string(seed) + " --out=" + prefix);
+      if (gen.exit_code == 0) break;
+      EXPECT_EQ(gen.exit_code, 1) << gen.output;
+    }
+    ASSERT_EQ(gen.exit_code, 0) << gen.output;
+    EXPECT_NE(gen.output.find(", none, "), std::string::npos) << gen.output;  // no Sturm class
+    EXPECT_NE(ReadText(prefix + ".truth.json").find("\"pose_estimable\": false"), std::string::npos);
+
+    const std::string out = prefix + ".result.json";
+    std::filesystem::remove(out);
+    const CommandResult from_rays = RunCommand(Calibrate() + " --rays=" + prefix + ".rays --out=" + out);
+    EXPECT_EQ(from_rays.exit_code, 1) << from_rays.output;
+    EXPECT_NE(from_rays.output.find("one plane"), std::string::npos) << from_rays.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    const CommandResult forced =
+        RunCommand(Calibrate() + " --rays=" + prefix + ".rays --camera_class=non-central --out=" + out);
+    EXPECT_EQ(forced.exit_code, 1) << forced.output;
+    EXPECT_NE(forced.output.find("null space"), std::string::npos) << forced.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    const CommandResult from_matches = RunCommand(Calibrate() + " --matches=" + prefix + ".matches --camera1=" +
+                                                  prefix + ".camera.json --out=" + out);
+    EXPECT_EQ(from_matches.exit_code, 2) << from_matches.output;
+    EXPECT_NE(from_matches.output.find("EPI"), std::string::npos) << from_matches.output;
+    EXPECT_NE(from_matches.output.find("degenerate"), std::string::npos) << from_matches.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
 TEST(CalibrateMatchesTwoCameraFiles, SecondCameraFileIsUsed) {
   const Generated g = Generate("fisheye", "two_files", 0.2);
   const std::string copy = g.prefix + ".copy.camera.json";
