@@ -22,6 +22,8 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 // pushbroom: W = 0 is a true twofold ambiguity (MATH.md §5).
 constexpr double kMinPushbroomTilt = 0.2;
 constexpr double kMaxPushbroomTilt = 1.17;
+// Issue 5's bound on the error of |t| (fraction), before the widening to the CRB.
+constexpr double kScaleFraction = 0.1;
 // A CRB whose information matrix is this ill-conditioned is not used to widen the tolerances.
 constexpr double kMinInformationRatio = 1e-12;
 
@@ -229,7 +231,7 @@ RobustTolerances RobustTolerancesFor(const RobustCase& c) {
   tol.scale_crb_fraction = tol.scale_observable ? std::sqrt(t_hat.dot(cov_t * t_hat)) / t_norm : 0.0;
   tol.rotation_deg = std::max(tol.rotation_deg, 3.0 * tol.rotation_crb_deg);
   tol.direction_deg = std::max(tol.direction_deg, 3.0 * tol.direction_crb_deg);
-  tol.scale_fraction = std::max(tol.scale_fraction, 3.0 * tol.scale_crb_fraction);
+  tol.scale_fraction = std::max(kScaleFraction, 3.0 * tol.scale_crb_fraction);
   return tol;
 }
 
@@ -252,6 +254,7 @@ RobustTrialResult RunRobustTrial(const RobustCase& c, RefinedRelativePoseOptions
   out.direction_error_deg = AngleBetweenVectors(estimate.translation, truth.translation) * kRadToDeg;
   if (out.tolerances.scale_observable) {
     out.scale_error_fraction = std::abs(estimate.translation.norm() / truth.translation.norm() - 1.0);
+    out.inverse_scale_error_fraction = std::abs(truth.translation.norm() / estimate.translation.norm() - 1.0);
   }
   // Recall over the true inliers that pass the threshold under the TRUE pose: the noise model rebuilds each ray
   // through a displaced point (the ray stays in its class), which for slit cameras can move the ray's origin
@@ -269,12 +272,15 @@ RobustTrialResult RunRobustTrial(const RobustCase& c, RefinedRelativePoseOptions
   }
   out.recall = inliers > 0 ? static_cast<double>(recalled) / inliers : 0.0;
   const RobustTolerances& tol = out.tolerances;
-  out.pose_ok = out.rotation_error_deg < tol.rotation_deg && out.direction_error_deg < tol.direction_deg &&
-                out.scale_error_fraction < tol.scale_fraction;
+  // |t|: within the 10% of issue 5 or, where 3 sigma of the bound is wider, 1/|t| within 3 sigma (RobustTolerances).
+  const bool scale_ok = !tol.scale_observable || out.scale_error_fraction < kScaleFraction ||
+                        (tol.scale_fraction > kScaleFraction && out.inverse_scale_error_fraction < tol.scale_fraction);
+  out.pose_ok = out.rotation_error_deg < tol.rotation_deg && out.direction_error_deg < tol.direction_deg && scale_ok;
   out.success = out.pose_ok && out.recall >= kRobustMinRecall;
   if (!out.pose_ok) {
     out.message = "pose off: rotation " + std::to_string(out.rotation_error_deg) + " deg, direction " +
-                  std::to_string(out.direction_error_deg) + " deg, scale " + std::to_string(out.scale_error_fraction);
+                  std::to_string(out.direction_error_deg) + " deg, scale " + std::to_string(out.scale_error_fraction) +
+                  " (of 1/|t|: " + std::to_string(out.inverse_scale_error_fraction) + ")";
   } else if (!out.success) {
     out.message = "recall " + std::to_string(out.recall);
   }

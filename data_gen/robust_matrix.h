@@ -60,10 +60,19 @@ bool MakeRobustCase(RobustFamily family, int num_correspondences, double outlier
 // Success thresholds of issue 5 (rotation < 1 deg, translation direction < 5 deg, |t| within 10% where the
 // scale is observable), each widened to 3 sigma of the Cramér-Rao bound of the gold-standard problem at the
 // truth (inliers only, noise kRobustNoiseRad per axis, canonical frames) where the geometry allows no better.
+// The scale's widening applies to 1/|t|: | |t| / |t_est| - 1 | < 3 sigma (the same bound to first order). Where
+// the scale is poorly observed (the nearly central spherical mirror, sigma 5-25% of |t|), the data constrain
+// 1/|t| linearly (the parallax of the camera's small extent over a baseline), and the error of |t| is skewed:
+// measured over 200 trials per cell of the mirror (robust pipeline, N = 100, 30% and 50% outliers), the error of
+// |t| in units of sigma had skewness +0.9 and +2.9 and 3 resp. 4 trials beyond 3 sigma, that of 1/|t| skewness
+// -0.04 and +0.29, standard deviation 0.99 and 1.04 (the bound is attained) and 1 resp. 2 beyond 3 sigma (at
+// N = 1000, sigma 0.4-8%, the two are closer: skewness +0.28 against -0.07 at 30%). The failures this
+// removed (2 of 100 in the mirror's N = 1000 30% and N = 100 50% cells) were the gold-standard optimum itself:
+// refinement from the truth on the true inliers ended at the same pose, |t| 20-140% long, 1/|t| within 3 sigma.
 struct RobustTolerances {
   double rotation_deg = 1.0;
   double direction_deg = 5.0;
-  double scale_fraction = 0.1;
+  double scale_fraction = 0.1;  // on | |t_est| / |t| - 1 | if 0.1, else (3 sigma) on | |t| / |t_est| - 1 |
   bool scale_observable = true;  // false for central cameras
   // The bounds themselves (1 sigma): sqrt(trace) of the rotation block (deg), of t ⟂ t divided by |t| (deg),
   // and sqrt(t^T C t) / |t|^2 (fraction of |t|).
@@ -79,6 +88,7 @@ struct RobustTrialResult {
   double rotation_error_deg = 0.0;
   double direction_error_deg = 0.0;
   double scale_error_fraction = 0.0;  // | |t_est| / |t| - 1 | (canonical frames), 0 for central cameras
+  double inverse_scale_error_fraction = 0.0;  // | |t| / |t_est| - 1 |, judged against 3 sigma (see above)
   // Recalled / true inliers whose residual under the true pose is below the threshold (the others cannot be
   // told from outliers by any estimator: see robust_matrix.cc).
   double recall = 0.0;
