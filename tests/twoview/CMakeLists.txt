@@ -2,7 +2,7 @@ ncsfm_add_test(NAME estimate_relative_pose SRCS estimate_relative_pose_test.cc L
 ncsfm_add_test(NAME estimate_relative_pose_robust SRCS estimate_relative_pose_robust_test.cc
   LINK_LIBS ncsfm_twoview ncsfm_testing)
 ncsfm_add_test(NAME estimate_relative_pose_refined SRCS estimate_relative_pose_refined_test.cc
-  LINK_LIBS ncsfm_twoview ncsfm_datagen_lib ncsfm_testing)
+  LINK_LIBS ncsfm_twoview ncsfm_datagen_lib ncsfm_robust_matrix ncsfm_testing)
 # The robust matrix of issue 5: one CTest per family (gtest filter), so that ctest -j2 spreads the cells.
 add_executable(test_twoview_robust_matrix robust_matrix_test.cc)
 target_compile_options(test_twoview_robust_matrix PRIVATE -Wall -Wextra)

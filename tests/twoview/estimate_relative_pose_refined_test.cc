@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
+#include "data_gen/robust_matrix.h"
 #include "data_gen/synthetic_world.h"
 #include "ncsfm/testing/synthetic_scene.h"
 
@@ -117,6 +118,7 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
   ASSERT_TRUE(GenerateWorld(options, &world).ok());
   RefinedRelativePoseOptions one_round, rounds;
   one_round.max_refinement_rounds = 1;
+  one_round.num_ransac_runs = rounds.num_ransac_runs = 1;  // the same RANSAC estimate for both
   RefinedRelativePoseReport single, repeated;
   ASSERT_TRUE(EstimateRelativePoseRefined(one_round, world.rays1, world.rays2, &single).ok());
   ASSERT_TRUE(EstimateRelativePoseRefined(rounds, world.rays1, world.rays2, &repeated).ok());
@@ -133,6 +135,37 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
   EXPECT_LT(TranslationChi2(repeated.refinement.refinement, world.cam2_from_cam1), kChi2Dof3Q999);
 }
 
+// A plane seen by a 2-camera rig at 50% outliers (robust matrix, planar_stereo N = 100, trial 28): the first
+// RANSAC run settles on a neighbouring consensus with two outliers in it, and its refinement stays there
+// (rotation 1.2 deg off, MSAC score 54.1 max_error^2); the second run finds the truth's consensus (score 52.0).
+TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
+  const uint64_t seed = RobustTrialSeed(RobustFamily::kPlanarStereo, 100, 0.5, 28);
+  RobustCase c;
+  std::string error;
+  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPlanarStereo, 100, 0.5, seed, &c, &error)) << error;
+  RefinedRelativePoseOptions one, two;
+  one.num_ransac_runs = 1;
+  one.robust.ransac.random_seed = two.robust.ransac.random_seed = seed;
+  RefinedRelativePoseReport first, best;
+  ASSERT_TRUE(EstimateRelativePoseRefined(one, c.rays1, c.rays2, &first).ok());
+  ASSERT_TRUE(EstimateRelativePoseRefined(two, c.rays1, c.rays2, &best).ok());
+  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
+    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
+  };
+  auto false_inliers = [&c](const RefinedRelativePoseReport& r) {
+    int n = 0;
+    for (size_t i = 0; i < c.is_outlier.size(); ++i) n += r.refinement.inlier_mask[i] && c.is_outlier[i];
+    return n;
+  };
+  EXPECT_EQ(first.ransac_run, 0);
+  EXPECT_GT(rotation_error_deg(first), 1.0);
+  EXPECT_GE(false_inliers(first), 2);
+  EXPECT_EQ(best.ransac_run, 1);
+  EXPECT_LT(best.msac_score, first.msac_score);
+  EXPECT_LT(rotation_error_deg(best), 0.5);
+  EXPECT_LE(false_inliers(best), 1);
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;
@@ -141,6 +174,10 @@ TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   bad.max_refinement_rounds = 0;
   RefinedRelativePoseReport report;
   EXPECT_EQ(EstimateRelativePoseRefined(bad, scene.rays1, scene.rays2, &report).code(), StatusCode::kInvalidArgument);
+  RefinedRelativePoseOptions no_run;
+  no_run.num_ransac_runs = 0;
+  EXPECT_EQ(EstimateRelativePoseRefined(no_run, scene.rays1, scene.rays2, &report).code(),
+            StatusCode::kInvalidArgument);
   InlierRefinementReport refined;
   EXPECT_EQ(RefineRelativePoseOnInliers(InlierRefinementOptions(), scene.rays1, scene.rays2, CameraClass::kNonCentral,
                                         scene.cam2_from_cam1, std::vector<char>(3, 1), &refined)

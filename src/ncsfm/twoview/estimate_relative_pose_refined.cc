@@ -1,12 +1,17 @@
 #include "ncsfm/twoview/estimate_relative_pose_refined.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "ncsfm/pose/angular_error.h"
 
 namespace ncsfm {
 namespace {
+
+// Seed offset between RANSAC runs (RefinedRelativePoseOptions::num_ransac_runs): odd, so runs differ.
+constexpr uint64_t kRansacRunSeedStep = 0x9E3779B97F4A7C15ULL;
 
 // RANSAC's residual (ransac/relative_pose_estimator.h).
 double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, const Ray& ray1, const Ray& ray2) {
@@ -105,6 +110,10 @@ bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
     if (error) *error = e;
     return false;
   }
+  if (num_ransac_runs < 1) {
+    if (error) *error = "num_ransac_runs must be >= 1";
+    return false;
+  }
   InlierRefinementOptions r;
   r.refine = refine;
   r.max_error = robust.ransac.max_error;
@@ -120,16 +129,39 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
     report->robust.two_view.status = Status(StatusCode::kInvalidArgument, "invalid options: " + error);
     return report->robust.two_view.status;
   }
-  const Status s = EstimateRelativePoseRobust(options.robust, rays1, rays2, &report->robust);
-  if (!s.ok()) return s;
   InlierRefinementOptions refine;
   refine.refine = options.refine;
   refine.max_error = options.robust.ransac.max_error;
   refine.max_refinement_rounds = options.max_refinement_rounds;
-  RefineRelativePoseOnInliers(refine, rays1, rays2, report->robust.two_view.camera_class,
-                              report->robust.two_view.best()->cam2_from_cam1, report->robust.inlier_mask,
-                              &report->refinement);
-  return s;
+  const double max_error_sq = refine.max_error * refine.max_error;
+  RobustRelativePoseReport first;  // the first run's, returned if no run succeeds
+  bool have = false;
+  for (int run = 0; run < options.num_ransac_runs; ++run) {
+    RobustRelativePoseOptions robust = options.robust;
+    robust.ransac.random_seed += static_cast<uint64_t>(run) * kRansacRunSeedStep;
+    RefinedRelativePoseReport r;
+    const Status s = EstimateRelativePoseRobust(robust, rays1, rays2, &r.robust);
+    if (!s.ok()) {
+      if (run == 0) first = std::move(r.robust);
+      // Only RANSAC's own failure depends on the seed; degenerate or invalid data fail every run.
+      if (s.code() != StatusCode::kNoSolution) break;
+      continue;
+    }
+    RefineRelativePoseOnInliers(refine, rays1, rays2, r.robust.two_view.camera_class,
+                                r.robust.two_view.best()->cam2_from_cam1, r.robust.inlier_mask, &r.refinement);
+    r.ransac_run = run;
+    r.msac_score = 0.0;
+    for (double e : r.refinement.angular_errors_rad) r.msac_score += std::min(e * e, max_error_sq);
+    if (!have || r.msac_score < report->msac_score) {
+      *report = std::move(r);
+      have = true;
+    }
+  }
+  if (!have) {
+    report->robust = std::move(first);
+    return report->status();
+  }
+  return report->status();
 }
 
 }  // namespace ncsfm

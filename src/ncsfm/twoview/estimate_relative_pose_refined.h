@@ -61,22 +61,37 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // ncsfm's robust two-view pipeline with refinement (issue 5): EstimateRelativePoseRobust (class detection,
 // canonical frames, LO-MSAC, linear fit on the inliers), then RefineRelativePoseOnInliers from its best
 // candidate and inliers, with the same threshold (options.robust.ransac.max_error).
+//
+// This runs num_ransac_runs times with independent RANSAC seeds (run k > 0: the seed plus k times a fixed odd
+// constant); the run kept is the one whose refined pose has the lowest MSAC score, sum_i min(e_i^2, max_error^2)
+// over all correspondences with RANSAC's residual e_i (ties: the earlier run). Why: RANSAC stops at the first
+// consensus that is good enough for its termination test, and refinement from it converges within that
+// consensus (the refined pose re-decides the same inliers). On weakly conditioned data (a plane seen by a
+// 2-camera rig, 50% outliers; the linear fit of local optimisation is about 10x worse conditioned there, MATH.md
+// §5) that consensus was several times a neighbouring pose with a few outliers in it (rotation 0.6-5.7 deg off)
+// whose MSAC score is worse than the truth's; an independent second run found the truth's consensus in 4 of the
+// 6 failing trials of 200 (robust matrix, planar_stereo, 50% outliers, N = 100 and 1000). It doubles the time of
+// the robust estimate.
 struct RefinedRelativePoseOptions {
   RobustRelativePoseOptions robust;
   RefineOptions refine;
   int max_refinement_rounds = 3;
+  int num_ransac_runs = 2;  // >= 1
 
   bool IsValid(std::string* error) const;
 };
 
 struct RefinedRelativePoseReport {
-  RobustRelativePoseReport robust;     // class, frames, essential matrix, candidates, RANSAC inliers
+  RobustRelativePoseReport robust;     // of the run kept: class, frames, essential matrix, candidates, inliers
   InlierRefinementReport refinement;   // the final pose and inliers
+  int ransac_run = 0;                  // the run kept (0-based)
+  double msac_score = 0.0;             // its score (radians^2, see RefinedRelativePoseOptions)
 
   const Status& status() const { return robust.status(); }
 };
 
-// Returns the robust estimate's status (kInvalidArgument also for invalid options). Never throws.
+// Returns the kept run's robust status, or the first run's if none succeeded (kInvalidArgument also for invalid
+// options). Never throws.
 Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
                                    const std::vector<Ray>& rays2, RefinedRelativePoseReport* report);
 
