@@ -66,18 +66,23 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
   EXPECT_LE(made - successes, kMaxFailures);
 }
 
-// Cells below 99% over the full 100 trials (ncsfm_bench --preset=robust_matrix, README.md), measured:
-//   spherical_mirror N=1000 30%: 98/100, N=100 50%: 98/100: |t| off by 1.1-2x the 3-sigma CRB of the nearly
-//     central scale (the error of |t| is far from Gaussian there: 1/|t| is what the data see linearly);
-//   pushbroom N=100 30%: 96/100, 50%: 98/100: a wrong pose (rotation 0.6-3 deg, t off) from few inliers;
-//   planar_stereo N=100 50%: 96/100, N=1000 50%: 98/100: rotation 1.2-5.7 deg on a plane seen by 2 cameras.
+// Cells below 99% over the full 100 trials (ncsfm_bench --preset=robust_matrix, README.md), measured (before ->
+// after 2 RANSAC runs, RefinedRelativePoseOptions::num_ransac_runs; trials 0-99 / fresh trials 100-199):
+//   pushbroom N=100 30%: 96 -> 97, 50%: 98 -> 98: the failing trials are poses near R n1 = n2 (the planes the
+//     rays of each view are parallel to brought into coincidence; 0.5-1.4 deg at the truth, against 2-86 deg in
+//     the trials that pass). There every in-class correspondence, outliers included, is explained exactly in
+//     the limit |t| -> inf, t ⟂ n2, R n1 = n2, so the gold-standard cost has no minimum there: refinement, and
+//     sometimes RANSAC, slides into that valley (R n1 = n2 to 0.003 deg, |t| 70-2500x the truth, cost 1e-4 of
+//     the noise level), also when refinement starts from the truth;
+//   planar_stereo N=100 50%: 96 -> 98 (fresh: 95 -> 97): two trials are a near-ambiguity of the plane seen by
+//     2 cameras (another pose 0.7-0.9 deg off with one or two outliers in its consensus scores as well as the
+//     truth's), which RANSAC's score cannot tell apart.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
   const bool n100 = c.num_correspondences == 100, fifty = c.outlier_ratio > 0.4;
   switch (c.family) {
-    case RobustFamily::kSphericalMirror: return n100 == fifty;
     case RobustFamily::kPushbroom: return n100;
-    case RobustFamily::kPlanarStereo: return fifty;
+    case RobustFamily::kPlanarStereo: return n100 && fifty;
     default: return false;
   }
 }
