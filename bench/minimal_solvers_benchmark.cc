@@ -5,7 +5,8 @@
 //     (Kneip-Li, local, started 3 deg from the truth), N = 6, 4-camera rigs.
 //   - CentralRelativePose5pt (OpenGV's five-point solvers behind our conventions), N = 5.
 //   - RANSAC per class: RelativePoseEstimator + LoMsac, N = 100, 50% outliers, 1 px, R up to 120 deg,
-//     canonical frames; counters: success (rotation < 1 deg and, where observable, |dt| < 10% |t|) and
+//     canonical frames, each of the kNumScenes problems once (fixed iteration count, so that runs compare
+//     the same problems); counters: success (rotation < 1 deg and, where observable, |dt| < 10% |t|) and
 //     samples drawn.
 // Data: MakeSyntheticScene, 1 px noise at f = 800 (noiseless for the solver timings: the 6-point timing
 // depends little on noise).
@@ -206,13 +207,13 @@ BENCHMARK(BM_OpenGV_sixpt)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenGV_ge)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Central5pt, stewenius, FivePointMethod::kStewenius)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Central5pt, nister, FivePointMethod::kNister)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Ransac50, central_finite, CameraClass::kCentralFinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, central_infinite, CameraClass::kCentralInfinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, axial_finite, CameraClass::kAxialFinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, axial_infinite, CameraClass::kAxialInfinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, xslit, CameraClass::kXSlitFiniteFinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, xslit_infinite, CameraClass::kXSlitFiniteInfinite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Ransac50, non_central, CameraClass::kNonCentral)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, central_finite, CameraClass::kCentralFinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, central_infinite, CameraClass::kCentralInfinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, axial_finite, CameraClass::kAxialFinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, axial_infinite, CameraClass::kAxialInfinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, xslit, CameraClass::kXSlitFiniteFinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, xslit_infinite, CameraClass::kXSlitFiniteInfinite)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Ransac50, non_central, CameraClass::kNonCentral)->Iterations(kNumScenes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ncsfm

@@ -35,6 +35,8 @@ constexpr double kInitialDamping = 1e-4;
 constexpr double kMaxDamping = 1e8;
 constexpr double kConvergedStep = 1e-13;
 constexpr int kPolishIterations = 4;
+// Start sets precomputed once (GeneralizedRelativePose6ptStarts is deterministic and prefix-stable).
+constexpr int kCachedStartSets = 32;
 
 struct Correspondences {
   std::vector<Eigen::Vector3d> a1, b1, a2, b2;
@@ -45,33 +47,6 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {
   const double angle = w.norm();
   if (angle < 1e-300) return Eigen::Matrix3d::Identity();
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
-
-// Rows of the system at rotation R: A t + c = 0 (A: N x 3, c: N).
-void BuildLinearSystem(const Correspondences& d, const Eigen::Matrix3d& R, Eigen::MatrixX3d* A, Eigen::VectorXd* c,
-                       std::vector<Eigen::Vector3d>* u, std::vector<Eigen::Vector3d>* v) {
-  const int n = d.size();
-  A->resize(n, 3);
-  c->resize(n);
-  u->resize(n);
-  v->resize(n);
-  for (int i = 0; i < n; ++i) {
-    (*u)[i] = R * d.a1[i];
-    (*v)[i] = R * d.b1[i];
-    A->row(i) = d.a2[i].cross((*u)[i]).transpose();  // -(R a1 x a2)
-    (*c)(i) = d.a2[i].dot((*v)[i]) + d.b2[i].dot((*u)[i]);
-  }
-}
-
-// d(row residual)/dw for the perturbation R <- exp([w]x) R at translation t.
-void RotationJacobian(const Correspondences& d, const std::vector<Eigen::Vector3d>& u,
-                      const std::vector<Eigen::Vector3d>& v, const Eigen::Vector3d& t, Eigen::MatrixX3d* G) {
-  const int n = d.size();
-  G->resize(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d g = d.a2[i].dot(u[i]) * t - t.dot(u[i]) * d.a2[i] + v[i].cross(d.a2[i]) + u[i].cross(d.b2[i]);
-    G->row(i) = g.transpose();
-  }
 }
 
 // The correspondences as 3 x N column blocks (N fixed at compile time for the minimal case: no heap
@@ -112,8 +87,13 @@ void Project(const Columns<Rows>& d, const Eigen::Matrix3d& R, Projected<Rows>* 
     c(i) = d.a2.col(i).dot(V.col(i)) + d.b2.col(i).dot(U.col(i));
   }
   const Eigen::Matrix3d AtA = A.transpose() * A;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(AtA);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) return;
+  // Cholesky without pivoting (A^T A is symmetric positive semi-definite; LDLT's pivoting cost ~10% of a
+  // RANSAC run): t(R) does not exist if a pivot is not clearly positive.
+  const Eigen::LLT<Eigen::Matrix3d> ldlt(AtA);
+  if (ldlt.info() != Eigen::Success ||
+      !(ldlt.matrixLLT().diagonal().array().square().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) {
+    return;
+  }
   p->t = ldlt.solve(-(A.transpose() * c));
   p->rho = A * p->t + c;
   const Eigen::Vector3d& t = p->t;
@@ -184,30 +164,36 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
   return finish(false);
 }
 
-// Full residual and Jacobian in (w, t).
-void FullSystem(const Correspondences& d, const Rigid3d& pose, Eigen::VectorXd* r, Eigen::Matrix<double, -1, 6>* J) {
-  Eigen::MatrixX3d A, G;
-  Eigen::VectorXd c;
-  std::vector<Eigen::Vector3d> u, v;
-  BuildLinearSystem(d, pose.rotation, &A, &c, &u, &v);
-  RotationJacobian(d, u, v, pose.translation, &G);
-  *r = A * pose.translation + c;
-  J->resize(d.size(), 6);
-  J->leftCols<3>() = G;
-  J->rightCols<3>() = A;
+// Full residual and Jacobian in (w, t) (fixed sizes in the minimal case: no heap allocation).
+template <int Rows>
+void FullSystem(const Columns<Rows>& d, const Rigid3d& pose, Eigen::Matrix<double, Rows, 1>* r,
+                Eigen::Matrix<double, Rows, 6>* J) {
+  const int n = d.size();
+  const Eigen::Matrix3d& R = pose.rotation;
+  const Eigen::Vector3d& t = pose.translation;
+  const Eigen::Matrix<double, 3, Rows> U = R * d.a1, V = R * d.b1;
+  r->resize(n);
+  J->resize(n, 6);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d u = U.col(i), a2 = d.a2.col(i);
+    const Eigen::Vector3d a = a2.cross(u);  // -(R a1 x a2)
+    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + V.col(i).cross(a2) + u.cross(d.b2.col(i));
+    (*r)(i) = a.dot(t) + a2.dot(V.col(i)) + d.b2.col(i).dot(u);
+    J->template block<1, 3>(i, 0) = g.transpose();
+    J->template block<1, 3>(i, 3) = a.transpose();
+  }
 }
 
 // Gauss-Newton on (w, t) (Newton for N = 6). Returns false if it produced non-finite values.
-bool Polish(const Correspondences& d, Rigid3d* pose) {
-  Eigen::VectorXd r;
-  Eigen::Matrix<double, -1, 6> J;
+template <int Rows>
+bool Polish(const Columns<Rows>& d, Rigid3d* pose) {
+  Eigen::Matrix<double, Rows, 1> r, r_next;
+  Eigen::Matrix<double, Rows, 6> J, J_next;
   for (int it = 0; it < kPolishIterations; ++it) {
     FullSystem(d, *pose, &r, &J);
     const Eigen::Matrix<double, 6, 1> step = J.colPivHouseholderQr().solve(-r);
     if (!step.allFinite()) return false;
     Rigid3d next(ExpSO3(step.head<3>()) * pose->rotation, pose->translation + step.tail<3>());
-    Eigen::VectorXd r_next;
-    Eigen::Matrix<double, -1, 6> J_next;
     FullSystem(d, next, &r_next, &J_next);
     if (!(r_next.squaredNorm() <= r.squaredNorm())) break;
     *pose = next;
@@ -216,16 +202,17 @@ bool Polish(const Correspondences& d, Rigid3d* pose) {
   return pose->rotation.allFinite() && pose->translation.allFinite();
 }
 
-bool IsIsolated(const Correspondences& d, const Rigid3d& pose) {
-  Eigen::VectorXd r;
-  Eigen::Matrix<double, -1, 6> J;
+template <int Rows>
+bool IsIsolated(const Columns<Rows>& d, const Rigid3d& pose) {
+  Eigen::Matrix<double, Rows, 1> r;
+  Eigen::Matrix<double, Rows, 6> J;
   FullSystem(d, pose, &r, &J);
   for (int k = 0; k < 6; ++k) {
     const double n = J.col(k).norm();
     if (!(n > 0.0)) return false;
     J.col(k) /= n;
   }
-  const Eigen::JacobiSVD<Eigen::Matrix<double, -1, 6>> svd(J);
+  const Eigen::JacobiSVD<Eigen::Matrix<double, Rows, 6>> svd(J);
   const Eigen::Matrix<double, 6, 1> s = svd.singularValues();
   return s(5) > kIsolatedRootTol * s(0);
 }
@@ -296,11 +283,11 @@ void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
     if (descent.stopped_at_known_root || !descent.ok) continue;
     if (n > kMinimal && !descent.converged) continue;
     Rigid3d pose(descent.R, descent.t);
-    if (!Polish(d, &pose)) continue;
-    Eigen::VectorXd r;
-    Eigen::Matrix<double, -1, 6> J;
-    FullSystem(d, pose, &r, &J);
-    if (n == kMinimal && !(r.lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
+    if (!Polish(columns, &pose)) continue;
+    Eigen::Matrix<double, Rows, 1> r;
+    Eigen::Matrix<double, Rows, 6> J;
+    FullSystem(columns, pose, &r, &J);
+    if (n == kMinimal && !(r.template lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
       continue;
     }
     bool duplicate = false;
@@ -313,7 +300,7 @@ void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
     }
     if (duplicate) continue;
     known.push_back(pose);
-    if (!IsIsolated(d, pose)) {
+    if (!IsIsolated(columns, pose)) {
       ++*non_isolated;
       continue;
     }
@@ -385,8 +372,15 @@ Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& optio
     }
     if (H.allFinite() && H.norm() > 0.0) starts.push_back(ProjectToSO3(H));
   }
-  for (const Eigen::Matrix3d& r : internal::GeneralizedRelativePose6ptStarts(options.num_start_sets)) {
-    starts.push_back(r);
+  // The fixed sets are prefix-stable (set k does not depend on how many follow): built once for up to
+  // kCachedStartSets sets (regenerating them took ~3% of RANSAC time), fresh beyond that.
+  static const std::vector<Eigen::Matrix3d> cached = internal::GeneralizedRelativePose6ptStarts(kCachedStartSets);
+  if (options.num_start_sets <= kCachedStartSets) {
+    starts.insert(starts.end(), cached.begin(), cached.begin() + 24 * options.num_start_sets);
+  } else {
+    for (const Eigen::Matrix3d& r : internal::GeneralizedRelativePose6ptStarts(options.num_start_sets)) {
+      starts.push_back(r);
+    }
   }
   return internal::GeneralizedRelativePose6ptFromStarts(options, lines1, lines2, starts, solutions);
 }
