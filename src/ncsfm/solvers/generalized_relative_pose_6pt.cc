@@ -66,11 +66,16 @@ struct Columns {
 };
 
 // The variable-projection state at one rotation: t(R) is the least-squares solution of A t + c = 0.
+// Project evaluates t, rho and the cost; ProjectJacobian adds J (needed only at accepted points: screened
+// starts and rejected LM steps skip it).
 template <int Rows>
 struct Projected {
   Eigen::Vector3d t;
   Eigen::Matrix<double, Rows, 1> rho;  // A t + c
   Eigen::Matrix<double, Rows, 3> J;    // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
+  Eigen::Matrix<double, 3, Rows> U, V; // R a1, R b1
+  Eigen::Matrix<double, Rows, 3> A;
+  Eigen::Matrix3d AtA_inv;
   double cost = std::numeric_limits<double>::infinity();
   bool ok = false;
 };
@@ -79,32 +84,42 @@ template <int Rows>
 void Project(const Columns<Rows>& d, const Eigen::Matrix3d& R, Projected<Rows>* p) {
   const int n = d.size();
   p->ok = false;
-  const Eigen::Matrix<double, 3, Rows> U = R * d.a1, V = R * d.b1;
-  Eigen::Matrix<double, Rows, 3> A(n, 3), G(n, 3);
+  p->U = R * d.a1;
+  p->V = R * d.b1;
+  p->A.resize(n, 3);
   Eigen::Matrix<double, Rows, 1> c(n);
   for (int i = 0; i < n; ++i) {
-    A.row(i) = d.a2.col(i).cross(U.col(i)).transpose();  // -(R a1 x a2)
-    c(i) = d.a2.col(i).dot(V.col(i)) + d.b2.col(i).dot(U.col(i));
+    p->A.row(i) = d.a2.col(i).cross(p->U.col(i)).transpose();  // -(R a1 x a2)
+    c(i) = d.a2.col(i).dot(p->V.col(i)) + d.b2.col(i).dot(p->U.col(i));
   }
-  const Eigen::Matrix3d AtA = A.transpose() * A;
-  // Cholesky without pivoting (A^T A is symmetric positive semi-definite; LDLT's pivoting cost ~10% of a
-  // RANSAC run): t(R) does not exist if a pivot is not clearly positive.
-  const Eigen::LLT<Eigen::Matrix3d> ldlt(AtA);
-  if (ldlt.info() != Eigen::Success ||
-      !(ldlt.matrixLLT().diagonal().array().square().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) {
+  const Eigen::Matrix3d AtA = p->A.transpose() * p->A;
+  // Cholesky without pivoting as the rank check (A^T A is symmetric positive semi-definite): t(R) does not
+  // exist if a pivot is not clearly positive. Then the closed-form 3 x 3 inverse (Eigen's solve with a
+  // matrix right-hand side goes through its generic blocked triangular solver, ~10% of a RANSAC run).
+  const Eigen::LLT<Eigen::Matrix3d> llt(AtA);
+  if (llt.info() != Eigen::Success ||
+      !(llt.matrixLLT().diagonal().array().square().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) {
     return;
   }
-  p->t = ldlt.solve(-(A.transpose() * c));
-  p->rho = A * p->t + c;
+  p->AtA_inv = AtA.inverse();
+  p->t = -(p->AtA_inv * (p->A.transpose() * c));
+  p->rho = p->A * p->t + c;
+  p->cost = p->rho.squaredNorm();
+  p->ok = std::isfinite(p->cost) && p->t.allFinite() && p->AtA_inv.allFinite();
+}
+
+template <int Rows>
+void ProjectJacobian(const Columns<Rows>& d, Projected<Rows>* p) {
+  const int n = d.size();
   const Eigen::Vector3d& t = p->t;
+  Eigen::Matrix<double, Rows, 3> G(n, 3);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d u = U.col(i), a2 = d.a2.col(i);
-    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + V.col(i).cross(a2) + u.cross(d.b2.col(i));
+    const Eigen::Vector3d u = p->U.col(i), a2 = d.a2.col(i);
+    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + p->V.col(i).cross(a2) + u.cross(d.b2.col(i));
     G.row(i) = g.transpose();
   }
-  p->J = G - A * ldlt.solve(A.transpose() * G);
-  p->cost = p->rho.squaredNorm();
-  p->ok = std::isfinite(p->cost) && t.allFinite();
+  const Eigen::Matrix3d AtG = p->A.transpose() * G;
+  p->J = G - p->A * (p->AtA_inv * AtG);
 }
 
 struct Descent {
@@ -123,6 +138,7 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
   Projected<Rows> p, q;
   Project(d, out.R, &p);
   if (!p.ok) return out;
+  ProjectJacobian(d, &p);
   auto finish = [&](bool converged) {
     out.t = p.t;
     out.ok = true;
@@ -145,6 +161,7 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
       if (q.ok && q.cost < p.cost) {
         out.R = R_new;
         std::swap(p, q);
+        ProjectJacobian(d, &p);
         mu = std::max(mu * 0.1, 1e-12);
         accepted = true;
         break;
