@@ -118,7 +118,6 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
   ASSERT_TRUE(GenerateWorld(options, &world).ok());
   RefinedRelativePoseOptions one_round, rounds;
   one_round.max_refinement_rounds = 1;
-  one_round.num_ransac_runs = rounds.num_ransac_runs = 1;  // the same RANSAC estimate for both
   RefinedRelativePoseReport single, repeated;
   ASSERT_TRUE(EstimateRelativePoseRefined(one_round, world.rays1, world.rays2, &single).ok());
   ASSERT_TRUE(EstimateRelativePoseRefined(rounds, world.rays1, world.rays2, &repeated).ok());
@@ -144,7 +143,7 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   std::string error;
   ASSERT_TRUE(MakeRobustCase(RobustFamily::kPlanarStereo, 100, 0.5, seed, &c, &error)) << error;
   RefinedRelativePoseOptions one, two;
-  one.num_ransac_runs = 1;
+  two.num_ransac_runs = 2;
   one.robust.ransac.random_seed = two.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport first, best;
   ASSERT_TRUE(EstimateRelativePoseRefined(one, c.rays1, c.rays2, &first).ok());

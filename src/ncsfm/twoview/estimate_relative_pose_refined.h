@@ -70,13 +70,14 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // 2-camera rig, 50% outliers; the linear fit of local optimisation is about 10x worse conditioned there, MATH.md
 // §5) that consensus was several times a neighbouring pose with a few outliers in it (rotation 0.6-5.7 deg off)
 // whose MSAC score is worse than the truth's; an independent second run found the truth's consensus in 4 of the
-// 6 failing trials of 200 (robust matrix, planar_stereo, 50% outliers, N = 100 and 1000). It doubles the time of
-// the robust estimate.
+// 6 failing trials of 200 (robust matrix, planar_stereo, 50% outliers, N = 100 and 1000) but made 2 others fail
+// (a wrong pose scoring better), and it doubles the time of the robust estimate: so one run by default, and two
+// are an option for callers who can spend the time (planar_stereo N = 1000 50%: 98 -> 99 of 100 trials).
 struct RefinedRelativePoseOptions {
   RobustRelativePoseOptions robust;
   RefineOptions refine;
   int max_refinement_rounds = 3;
-  int num_ransac_runs = 2;  // >= 1
+  int num_ransac_runs = 1;  // >= 1
 
   bool IsValid(std::string* error) const;
 };
