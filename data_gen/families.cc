@@ -174,7 +174,11 @@ std::unique_ptr<WorldCamera> MakeTwoSphereMirrors(const WorldOptions& /*o*/, Ran
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? -1.0 : 1.0;
     // |x| >= 0.3 and radius <= 0.25: the spheres are >= 0.1 m apart; z >= 0.8: the eye is outside.
-    mirrors[k].centre = Eigen::Vector3d(side * rng->Uniform(0.3, 0.45), rng->Uniform(-0.05, 0.05), rng->Uniform(0.8, 1.2));
+    // One draw per statement (z, y, x: the order the data were first generated in).
+    const double z = rng->Uniform(0.8, 1.2);
+    const double y = rng->Uniform(-0.05, 0.05);
+    const double x = side * rng->Uniform(0.3, 0.45);
+    mirrors[k].centre = Eigen::Vector3d(x, y, z);
     mirrors[k].radius = rng->Uniform(0.15, 0.25);
   }
   return std::make_unique<SphericalMirrorCamera>(CameraClass::kNonCentral, Eigen::Vector3d::Zero(), std::move(mirrors),
@@ -194,7 +198,8 @@ std::unique_ptr<WorldCamera> MakeXSlit(const WorldOptions& o, Random* rng) {
   camera.camera_class = CameraClass::kXSlitFiniteFinite;
   camera.xslit_y = rng->Uniform(0.5, 1.5);
   // Second slit at 0.4 .. pi - 0.4 rad from the first, either handedness.
-  const double angle = rng->Uniform(0.4, M_PI - 0.4) * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
+  const double magnitude = rng->Uniform(0.4, M_PI - 0.4);
+  const double angle = magnitude * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
   camera.second_slit_direction = Eigen::Vector3d(std::sin(angle), 0.0, std::cos(angle));
   return std::make_unique<SyntheticCameraAdapter>(camera, camera.W(), SceneRadius(o));
 }
@@ -203,7 +208,8 @@ std::unique_ptr<WorldCamera> MakePushbroom(const WorldOptions& o, Random* rng) {
   SyntheticCamera camera;
   camera.camera_class = CameraClass::kXSlitFiniteInfinite;
   // Oblique planes: theta at 0.2 .. pi/2 - 0.4 rad from pi/2 (|W| = |cot theta| in [0.2, 2.4]).
-  const double off = rng->Uniform(0.2, M_PI / 2 - 0.4) * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
+  const double magnitude = rng->Uniform(0.2, M_PI / 2 - 0.4);
+  const double off = magnitude * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
   camera.pushbroom_theta = M_PI / 2 + off;
   return std::make_unique<SyntheticCameraAdapter>(camera, -std::abs(camera.W()), SceneRadius(o));
 }

@@ -66,7 +66,11 @@ Eigen::Vector4d Generator(const Eigen::Matrix2d& j, const Eigen::Vector2d& c, co
 std::unique_ptr<WorldCamera> MakeGlcCamera(GlcType type, Random* rng) {
   CHECK(type != GlcType::kEpi) << "EPI GLCs have no Sturm class";
   Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d c(rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt), rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt));
+  // One draw per statement (the order inside one expression is unspecified; c.y() first is the order the
+  // data were first generated in).
+  const double cy = rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt);
+  const double cx = rng->Uniform(-kGlcMaxTilt, kGlcMaxTilt);
+  Eigen::Vector2d c(cx, cy);
   double hu = 0.0, hv = 0.0;
   const double angle = rng->Uniform(0.0, M_PI);
   const Eigen::Matrix2d r = Rotation2(angle);
@@ -82,29 +86,32 @@ std::unique_ptr<WorldCamera> MakeGlcCamera(GlcType type, Random* rng) {
       break;
     }
     case GlcType::kPencil: {
-      const double mu = rng->Uniform(0.8, 1.4), k = RandomSign(rng) * rng->Uniform(0.3, 0.8);
+      const double mu = rng->Uniform(0.8, 1.4), sign = RandomSign(rng), k = sign * rng->Uniform(0.3, 0.8);
       Eigen::Matrix2d jordan;
       jordan << mu, k, 0.0, mu;
       j = r * jordan * r.transpose();
       break;
     }
     case GlcType::kBilinear: {
-      const double rho = rng->Uniform(0.8, 1.3), w = RandomSign(rng) * rng->Uniform(0.3, 0.9);
+      const double rho = rng->Uniform(0.8, 1.3), sign = RandomSign(rng), w = sign * rng->Uniform(0.3, 0.9);
       j = rho * Rotation2(w);
       break;
     }
     case GlcType::kPushbroom: {
       const double mu = rng->Uniform(0.7, 1.5);
       j(1, 1) = mu;
-      c.x() = RandomSign(rng) * rng->Uniform(0.3, 0.8);
+      const double sign = RandomSign(rng);
+      c.x() = sign * rng->Uniform(0.3, 0.8);
       hu = kGlcParallelHalfWidth;
       hv = kGlcSpread / mu;
       break;
     }
-    case GlcType::kTwistedOrthographic:
-      j(0, 1) = RandomSign(rng) * rng->Uniform(0.08, 0.15);
+    case GlcType::kTwistedOrthographic: {
+      const double sign = RandomSign(rng);
+      j(0, 1) = sign * rng->Uniform(0.08, 0.15);
       hu = hv = kGlcParallelHalfWidth;
       break;
+    }
     case GlcType::kOrthographic:
       hu = hv = kGlcParallelHalfWidth;
       break;

@@ -133,11 +133,12 @@ bool MakeRobustCase(RobustFamily family, int num_correspondences, double outlier
       camera = SyntheticCamera::Random(CameraClass::kNonCentral, &rng);
       camera.rig_centres.clear();
       break;
-    case RobustFamily::kPushbroom:
+    case RobustFamily::kPushbroom: {
       camera = SyntheticCamera::Random(CameraClass::kXSlitFiniteInfinite, &rng);
-      camera.pushbroom_theta = 0.5 * M_PI + (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
-                                                rng.Uniform(kMinPushbroomTilt, kMaxPushbroomTilt);
+      const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;  // one draw per statement
+      camera.pushbroom_theta = 0.5 * M_PI + sign * rng.Uniform(kMinPushbroomTilt, kMaxPushbroomTilt);
       break;
+    }
     case RobustFamily::kPlanarStereo: {
       camera = SyntheticCamera::Random(CameraClass::kAxialFinite, &rng);
       const double h = camera.axis_half_length;

@@ -142,9 +142,15 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
   const Eigen::Vector3d ray_plane_n = ray_plane ? Eigen::Vector3d(ray_plane->head<3>()) : Eigen::Vector3d::UnitY();
   const double ray_plane_offset = ray_plane ? (*ray_plane)(3) : 0.0;
   const Rigid3d pose = DrawMotion(options, ray_plane_n, &motion_rng);
-  const Rigid3d c = options.random_local_frames
-                        ? Rigid3d(motion_rng.UniformRotation(), motion_rng.NormalVector3(1.0))
-                        : camera->DefaultCanonicalFromLocal();
+  // One draw per statement (the order inside one expression is unspecified; the translation first is the
+  // order the data were first generated in).
+  Rigid3d c;
+  if (options.random_local_frames) {
+    const Eigen::Vector3d local_translation = motion_rng.NormalVector3(1.0);
+    c = Rigid3d(motion_rng.UniformRotation(), local_translation);
+  } else {
+    c = camera->DefaultCanonicalFromLocal();
+  }
   const Rigid3d local_from_canonical = c.Inverse();
 
   // Plane of planar scenes: n . X = plane_d, patch spanned by plane_u, plane_v (drawn in any case).

@@ -89,7 +89,8 @@ bool SyntheticCamera::RayThrough(const Eigen::Vector3d& point, const Ray* reuse,
       } else if (!rig_centres.empty()) {
         origin = rig_centres[rng->UniformInt(rig_centres.size())];
       } else {
-        origin = rig_radius * rng->UnitVector3() * std::cbrt(rng->Uniform());
+        const double cbrt_u = std::cbrt(rng->Uniform());
+        origin = rig_radius * rng->UnitVector3() * cbrt_u;
       }
       break;
   }
@@ -104,7 +105,8 @@ SyntheticCamera SyntheticCamera::Random(CameraClass camera_class, ncsfm::Random*
   cam.camera_class = camera_class;
   cam.axis_half_length = rng->Uniform(0.3, 0.7);
   cam.xslit_y = rng->Uniform(0.5, 1.5);
-  const double slit_angle = rng->Uniform(0.4, M_PI - 0.4) * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
+  const double slit_angle_magnitude = rng->Uniform(0.4, M_PI - 0.4);
+  const double slit_angle = slit_angle_magnitude * (rng->Uniform() < 0.5 ? 1.0 : -1.0);
   cam.second_slit_direction = Eigen::Vector3d(std::sin(slit_angle), 0.0, std::cos(slit_angle));
   cam.pushbroom_theta = rng->Uniform(0.4, M_PI - 0.4);
   if (camera_class == CameraClass::kNonCentral) {
@@ -138,15 +140,20 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
   scene.camera_class = camera.camera_class;
   scene.camera = camera;
 
-  // Pose in the canonical frames.
+  // Pose in the canonical frames. One draw per statement (the order of draws inside one expression is
+  // unspecified: GCC and clang differ); the order below is the one the scenes were first drawn in.
   const Eigen::Matrix3d r = rng.RotationWithAngle(rng.Uniform(options.min_rotation_rad, options.max_rotation_rad));
-  const Eigen::Vector3d t = options.pure_rotation
-                                ? Eigen::Vector3d::Zero()
-                                : Eigen::Vector3d(rng.UnitVector3() *
-                                                  rng.Uniform(options.min_translation, options.max_translation));
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  if (!options.pure_rotation) {
+    const double baseline = rng.Uniform(options.min_translation, options.max_translation);
+    t = rng.UnitVector3() * baseline;
+  }
   scene.canonical_cam2_from_cam1 = Rigid3d(r, t);
-  scene.canonical_from_local =
-      options.random_local_frames ? Rigid3d(rng.UniformRotation(), rng.NormalVector3(1.0)) : Rigid3d::Identity();
+  scene.canonical_from_local = Rigid3d::Identity();
+  if (options.random_local_frames) {
+    const Eigen::Vector3d local_translation = rng.NormalVector3(1.0);
+    scene.canonical_from_local = Rigid3d(rng.UniformRotation(), local_translation);
+  }
   const Rigid3d& c = scene.canonical_from_local;
   // P_loc = C^-1 P_can C (the same camera, hence the same local frame, in both views).
   scene.cam2_from_cam1 = c.Inverse() * scene.canonical_cam2_from_cam1 * c;
@@ -159,7 +166,9 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
   auto draw_point = [&]() -> Eigen::Vector3d {
     if (options.planar_scene) {
       const double half = 0.6 * plane_d;
-      return plane_d * plane_n + rng.Uniform(-half, half) * plane_u + rng.Uniform(-half, half) * plane_v;
+      const double b = rng.Uniform(-half, half);
+      const double a = rng.Uniform(-half, half);
+      return plane_d * plane_n + a * plane_u + b * plane_v;
     }
     if (options.max_view_angle_rad < M_PI) {
       // Uniform on the spherical cap: cos(angle) uniform in [cos(max), 1].
@@ -169,7 +178,8 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
       const Eigen::Vector3d direction(sin_angle * std::cos(azimuth), sin_angle * std::sin(azimuth), cos_angle);
       return direction * rng.Uniform(options.min_depth, options.max_depth);
     }
-    return rng.UnitVector3() * rng.Uniform(options.min_depth, options.max_depth);
+    const double depth = rng.Uniform(options.min_depth, options.max_depth);
+    return rng.UnitVector3() * depth;
   };
   auto in_view = [&](const Eigen::Vector3d& x) {
     return options.max_view_angle_rad >= M_PI ||
@@ -183,8 +193,9 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& options, const Sy
     const Eigen::Vector3d d = clean.direction.normalized();
     const Eigen::Vector3d u = d.unitOrthogonal(), v = d.cross(u);
     const double range = (point - clean.origin).norm();
-    const Eigen::Vector3d moved =
-        point + options.noise_rad * range * (rng.Normal() * u + rng.Normal() * v);
+    const double gv = rng.Normal();
+    const double gu = rng.Normal();
+    const Eigen::Vector3d moved = point + options.noise_rad * range * (gu * u + gv * v);
     return camera.RayThrough(moved, &clean, &rng, out);
   };
 
