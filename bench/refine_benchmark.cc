@@ -41,10 +41,10 @@ const std::vector<Instance>& Instances(int n) {
     const SyntheticScene scene = MakeSyntheticScene(options);
     Random rng(3000 + s);
     const Rigid3d& truth = scene.cam2_from_cam1;
+    const Eigen::Vector3d direction = rng.UnitVector3();  // one draw per statement
     out.push_back({scene.rays1, scene.rays2,
                    Rigid3d(rng.RotationWithAngle(kStartRotationRad) * truth.rotation,
-                           truth.translation + kStartTranslationFraction * truth.translation.norm() *
-                                                   rng.UnitVector3())});
+                           truth.translation + kStartTranslationFraction * truth.translation.norm() * direction)});
   }
   return out;
 }

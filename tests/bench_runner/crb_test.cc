@@ -76,7 +76,8 @@ TEST(Crb, DoesNotDependOnTheLocalFrame) {
   for (Family f : {Family::kPinhole, Family::kGlcPinhole, Family::kGridFisheye, Family::kRig, Family::kGlcXSlit}) {
     SCOPED_TRACE(FamilyName(f));
     const Trial trial = MakeTestTrial(f, 40, 1.0, 0.0, 3);
-    const Rigid3d moved_from_local(rng.UniformRotation(), rng.NormalVector3(2.0));
+    const Eigen::Vector3d moved_translation = rng.NormalVector3(2.0);  // one draw per statement
+    const Rigid3d moved_from_local(rng.UniformRotation(), moved_translation);
     const Rigid3d local_from_moved = moved_from_local.Inverse();
     Trial moved = trial;
     moved.cam2_from_cam1 = moved_from_local * trial.cam2_from_cam1 * local_from_moved;

@@ -95,7 +95,8 @@ TEST(OpenGVAdapter, GeIgnoresTheAdapterRotation) {
   rays.SetPose(Rigid3d::Identity());
   std::srand(1);
   opengv::relative_pose::ge(rays.adapter(), first);
-  rays.SetPose(Rigid3d(rng.UniformRotation(), rng.NormalVector3(1.0)));
+  const Eigen::Vector3d translation = rng.NormalVector3(1.0);  // one draw per statement
+  rays.SetPose(Rigid3d(rng.UniformRotation(), translation));
   std::srand(1);
   opengv::relative_pose::ge(rays.adapter(), second);
   EXPECT_EQ(first.rotation, second.rotation);

@@ -65,7 +65,8 @@ TEST(Scoring, DirectionErrorForCentralFiniteIgnoresScaleButNotSign) {
 // Central-infinite: beta, t3 and t_par are not observable (MATH.md §5), in the canonical frame.
 TEST(Scoring, OrthographicScoresOnlyObservableComponents) {
   Random rng(2);
-  const Rigid3d c(rng.UniformRotation(), rng.NormalVector3(1.0));  // canonical_from_local
+  const Eigen::Vector3d c_translation = rng.NormalVector3(1.0);  // one draw per statement
+  const Rigid3d c(rng.UniformRotation(), c_translation);  // canonical_from_local
   const double alpha = 0.4, beta = 0.7, gamma = -1.1;
   const Eigen::Vector3d t_can(0.3, -0.8, 0.5);
   const Rigid3d truth_can(Rz(alpha) * Ry(beta) * Rz(gamma), t_can);

@@ -91,10 +91,11 @@ std::vector<std::unique_ptr<CameraModel>> AllModels() {
   cams.push_back(OrthographicModel::Create(o, &error));
   cams.push_back(GenericFromFisheye());  // a central generic grid inside a rig: its own side file
   Random rng(4);
-  models.push_back(RigModel::Create(std::move(cams),
-                                    {Rigid3d(rng.UniformRotation(), rng.NormalVector3()),
-                                     Rigid3d(rng.UniformRotation(), rng.NormalVector3()),
-                                     Rigid3d(rng.UniformRotation(), rng.NormalVector3())},
+  auto random_pose = [&rng]() {
+    const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+    return Rigid3d(rng.UniformRotation(), translation);
+  };
+  models.push_back(RigModel::Create(std::move(cams), {random_pose(), random_pose(), random_pose()},
                                     RigClassOptions(), &error));
   models.push_back(GenericFromFisheye());
   for (const auto& m : models) EXPECT_TRUE(m) << error;

@@ -33,7 +33,8 @@ TEST(SphereReflectionPoint, SatisfiesTheLawOfReflection) {
   const Eigen::Vector3d c(0.1, 0.3, -0.5);
   int solved = 0, blind = 0;
   for (int trial = 0; trial < 2000; ++trial) {
-    const Eigen::Vector3d x = s + rng.UnitVector3() * rng.Uniform(1.05 * rho, 20.0);
+    const double x_scale = rng.Uniform(1.05 * rho, 20.0);  // one draw per statement
+    const Eigen::Vector3d x = s + rng.UnitVector3() * x_scale;
     Eigen::Vector3d m;
     const ProjectionStatus status = SphereReflectionPoint(c, s, rho, x, &m);
     if (status == ProjectionStatus::kOutsideImage) {

@@ -59,7 +59,8 @@ Accuracy Measure(const CameraModel& truth, const GenericGridModel& grid, int sam
   Accuracy a;
   const CanonicalFrame frame = grid.canonical_frame();
   for (int k = 0; k < samples; ++k) {
-    const Eigen::Vector2d pixel(rng.Uniform(0, truth.width() - 1), rng.Uniform(0, truth.height() - 1));
+    const double y = rng.Uniform(0, truth.height() - 1);  // one draw per statement
+    const Eigen::Vector2d pixel(rng.Uniform(0, truth.width() - 1), y);
     Ray t, r;
     EXPECT_TRUE(truth.PixelToRay(pixel, &t));
     EXPECT_TRUE(grid.PixelToRay(pixel, &r));

@@ -20,8 +20,21 @@ Eigen::Vector4d Stuv(const Eigen::Vector3d& point, const Eigen::Vector3d& direct
   return r;
 }
 
+// Random draws: one per statement, since the order of evaluation inside one expression is unspecified (GCC
+// and clang differ). Where a vector's coordinates are drawn last to first, that is the order these scenes were
+// first drawn in.
+
+// (x, y) uniform in [lo, hi]^2, y drawn first.
+Eigen::Vector2d UniformXy(double lo, double hi, Random* rng) {
+  const double y = rng->Uniform(lo, hi);
+  return Eigen::Vector2d(rng->Uniform(lo, hi), y);
+}
+
 // A direction with |z| bounded away from 0 (rays must cross z = 0 and z = 1).
-Eigen::Vector3d SteepDirection(Random* rng) { return Eigen::Vector3d(rng->Uniform(-1, 1), rng->Uniform(-1, 1), 1.0); }
+Eigen::Vector3d SteepDirection(Random* rng) {
+  const Eigen::Vector2d xy = UniformXy(-1, 1, rng);
+  return Eigen::Vector3d(xy.x(), xy.y(), 1.0);
+}
 
 Eigen::Vector3d HorizontalUnit(double angle) { return Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0); }
 
@@ -30,19 +43,22 @@ Eigen::Matrix2d RandomBasis(Random* rng) {
   const double a = rng->Uniform(0, 2 * M_PI);
   Eigen::Matrix2d rot;
   rot << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
-  return rot * Eigen::Vector2d(1.0, rng->Uniform(0.5, 2.0) * (rng->Uniform() < 0.5 ? -1 : 1)).asDiagonal() *
-         rot.transpose() * Eigen::Matrix2d(Eigen::Vector2d(1.0, rng->Uniform(0.5, 2.0)).asDiagonal());
+  const double right_scale = rng->Uniform(0.5, 2.0);
+  const double left_magnitude = rng->Uniform(0.5, 2.0);
+  const double left_scale = left_magnitude * (rng->Uniform() < 0.5 ? -1 : 1);
+  return rot * Eigen::Vector2d(1.0, left_scale).asDiagonal() * rot.transpose() *
+         Eigen::Matrix2d(Eigen::Vector2d(1.0, right_scale).asDiagonal());
 }
 
 // (s, t) = M (u, v) + c over a random uv triangle (MATH.md §7 for the three new types).
 GlcGenerators FromAffineMap(const Eigen::Matrix2d& jordan, Random* rng) {
   const Eigen::Matrix2d p = RandomBasis(rng);
   const Eigen::Matrix2d m = p * jordan * p.inverse();
-  const Eigen::Vector2d c(rng->Uniform(-1, 1), rng->Uniform(-1, 1));
+  const Eigen::Vector2d c = UniformXy(-1, 1, rng);
   GlcGenerators g;
   Eigen::Vector2d uv[3];
   do {
-    for (auto& x : uv) x = Eigen::Vector2d(rng->Uniform(-2, 2), rng->Uniform(-2, 2));
+    for (auto& x : uv) x = UniformXy(-2, 2, rng);
   } while (std::abs((uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x()) < 0.5);
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector2d st = m * uv[i] + c;
@@ -63,21 +79,26 @@ GlcGenerators RandomGlc(GlcType type, Random* rng) {
   switch (type) {
     case GlcType::kPinhole: {
       const double z = rng->Uniform() < 0.5 ? rng->Uniform(-3.0, -0.5) : rng->Uniform(1.5, 4.0);
-      const Eigen::Vector3d centre(rng->Uniform(-1, 1), rng->Uniform(-1, 1), z);
+      const Eigen::Vector2d xy = UniformXy(-1, 1, rng);
+      const Eigen::Vector3d centre(xy.x(), xy.y(), z);
       for (auto& r : g) r = Stuv(centre, SteepDirection(rng));
       return g;
     }
     case GlcType::kOrthographic: {
       const Eigen::Vector3d d = SteepDirection(rng);
-      for (auto& r : g) r = Stuv(Eigen::Vector3d(rng->Uniform(-2, 2), rng->Uniform(-2, 2), 0.0), d);
+      for (auto& r : g) {
+        const Eigen::Vector2d xy = UniformXy(-2, 2, rng);
+        r = Stuv(Eigen::Vector3d(xy.x(), xy.y(), 0.0), d);
+      }
       return g;
     }
     case GlcType::kXSlit: {
       // Two slits parallel to z = 0 at distinct depths, with directions at least ~17 degrees apart.
-      const double z1 = rng->Uniform(-2, 2), z2 = z1 + (rng->Uniform() < 0.5 ? -1 : 1) * rng->Uniform(0.5, 2.0);
+      const double z1 = rng->Uniform(-2, 2), sign = rng->Uniform() < 0.5 ? -1 : 1, z2 = z1 + sign * rng->Uniform(0.5, 2.0);
       const double a1 = rng->Uniform(0, M_PI);
       const double a2 = a1 + rng->Uniform(0.3, M_PI - 0.3);
-      const Eigen::Vector3d p1(rng->Uniform(-1, 1), rng->Uniform(-1, 1), z1), p2(rng->Uniform(-1, 1), rng->Uniform(-1, 1), z2);
+      const Eigen::Vector2d xy1 = UniformXy(-1, 1, rng), xy2 = UniformXy(-1, 1, rng);
+      const Eigen::Vector3d p1(xy1.x(), xy1.y(), z1), p2(xy2.x(), xy2.y(), z2);
       for (auto& r : g) {
         const Eigen::Vector3d a = p1 + rng->Uniform(-1, 1) * HorizontalUnit(a1);
         const Eigen::Vector3d b = p2 + rng->Uniform(-1, 1) * HorizontalUnit(a2);
@@ -88,7 +109,9 @@ GlcGenerators RandomGlc(GlcType type, Random* rng) {
     case GlcType::kPushbroom: {
       // Rays through a slit parallel to z = 0, each parallel to the plane with normal n (n not ⟂ the slit).
       const Eigen::Vector3d dl = HorizontalUnit(rng->Uniform(0, M_PI));
-      const Eigen::Vector3d p(rng->Uniform(-1, 1), rng->Uniform(-1, 1), rng->Uniform(-2, 2));
+      const double pz = rng->Uniform(-2, 2);
+      const Eigen::Vector2d pxy = UniformXy(-1, 1, rng);
+      const Eigen::Vector3d p(pxy.x(), pxy.y(), pz);
       Eigen::Vector3d n;
       do {
         n = rng->UnitVector3();
@@ -111,14 +134,17 @@ GlcGenerators RandomGlc(GlcType type, Random* rng) {
         m = rng->UnitVector3();
       } while (std::abs(m.z()) > 0.8);
       const Eigen::Vector3d e1 = m.unitOrthogonal(), e2 = m.cross(e1);
-      const Eigen::Vector3d q(rng->Uniform(-1, 1), rng->Uniform(-1, 1), rng->Uniform(-1, 1));
+      const double qz = rng->Uniform(-1, 1);
+      const Eigen::Vector2d qxy = UniformXy(-1, 1, rng);
+      const Eigen::Vector3d q(qxy.x(), qxy.y(), qz);
       for (auto& r : g) {
         Eigen::Vector3d d;
         do {
           const double phi = rng->Uniform(0, 2 * M_PI);
           d = std::cos(phi) * e1 + std::sin(phi) * e2;
         } while (std::abs(d.z()) < 0.3);
-        r = Stuv(q + rng->Uniform(-1, 1) * e1 + rng->Uniform(-1, 1) * e2, d);
+        const Eigen::Vector2d ab = UniformXy(-1, 1, rng);
+        r = Stuv(q + ab.x() * e1 + ab.y() * e2, d);
       }
       return g;
     }
@@ -130,7 +156,8 @@ GlcGenerators RandomGlc(GlcType type, Random* rng) {
     }
     case GlcType::kTwistedOrthographic: {  // eigenvalue 1 with a Jordan block
       Eigen::Matrix2d j;
-      j << 1.0, rng->Uniform(0.5, 2.0) * (rng->Uniform() < 0.5 ? -1 : 1), 0.0, 1.0;
+      const double magnitude = rng->Uniform(0.5, 2.0);
+      j << 1.0, magnitude * (rng->Uniform() < 0.5 ? -1 : 1), 0.0, 1.0;
       return FromAffineMap(j, rng);
     }
     case GlcType::kBilinear: {  // complex eigenvalues a +- ib
@@ -170,7 +197,8 @@ TEST_P(GlcClassifyTest, RandomTriplesAreClassifiedAsTable1AndRaysSatisfyTheirStu
     ASSERT_TRUE(GlcCanonicalFrame(g, c, &frame, &error)) << error;
     EXPECT_EQ(frame.camera_class, *sturm);
     for (int k = 0; k < 30; ++k) {
-      const Ray ray = GlcRayAt(g, rng.Uniform(-1, 2), rng.Uniform(-1, 2));
+      const Eigen::Vector2d uv = UniformXy(-1, 2, &rng);
+      const Ray ray = GlcRayAt(g, uv.x(), uv.y());
       worst_residual = std::max(worst_residual, testing_util::ReducedFormResidual(frame, ray));
     }
   }
@@ -210,7 +238,8 @@ TEST(GlcClassify, CharacteristicEquationMatchesEquation10) {
     EXPECT_NEAR(c.discriminant, (s2 - t3) * (s2 - t3) + 4 * s3 * t2, 1e-12);
     // Invariance under 4-D translation.
     GlcGenerators moved = g;
-    const Eigen::Vector4d shift = 3.0 * Eigen::Vector4d(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+    Eigen::Vector4d shift;
+    for (int i = 3; i >= 0; --i) shift(i) = 3.0 * rng.Normal();
     for (auto& r : moved) r += shift;
     const GlcCharacteristic m = GlcCharacteristicEquation(moved);
     EXPECT_NEAR(m.a, c.a, 1e-12);
@@ -234,7 +263,8 @@ TEST(GlcClassify, RootsAreTheDepthsOfTheLinesAllRaysMeet) {
   EXPECT_NEAR(frame.axis.direction().z(), 0.0, 1e-12);
   EXPECT_NEAR(frame.second_axis.PointAt(0.0).z(), c.line_depths[1], 1e-12);
   for (int k = 0; k < 20; ++k) {
-    const PluckerLine l = GlcRayAt(g, rng.Uniform(-3, 3), rng.Uniform(-3, 3)).ToPlucker();
+    const Eigen::Vector2d uv = UniformXy(-3, 3, &rng);
+    const PluckerLine l = GlcRayAt(g, uv.x(), uv.y()).ToPlucker();
     EXPECT_LT(std::abs(IntersectionProduct(l, frame.axis)), 1e-12);
     EXPECT_LT(std::abs(IntersectionProduct(l, frame.second_axis)), 1e-12);
   }

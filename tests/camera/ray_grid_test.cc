@@ -20,7 +20,10 @@ RayGrid SmallGrid() {
   RayGrid g;
   g.num_cols = 4, g.num_rows = 3;
   g.x0 = -0.5, g.y0 = 1.25, g.dx = 10.0, g.dy = 12.5;
-  for (int k = 0; k < 12; ++k) g.rays.emplace_back(rng.NormalVector3(), rng.UnitVector3());
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d direction = rng.UnitVector3();  // one draw per statement
+    g.rays.emplace_back(rng.NormalVector3(), direction);
+  }
   return g;
 }
 

@@ -123,7 +123,8 @@ TEST(Rig, GeneralCentresAreNonCentral) {
   std::vector<Rigid3d> poses;
   for (int i = 0; i < 4; ++i) {
     cams.push_back(Pinhole());
-    poses.push_back(PoseWithCentre(rng.UniformRotation(), rng.NormalVector3(0.4)));
+    const Eigen::Vector3d centre = rng.NormalVector3(0.4);  // one draw per statement
+    poses.push_back(PoseWithCentre(rng.UniformRotation(), centre));
   }
   const auto rig = MakeRig(std::move(cams), poses);
   ASSERT_TRUE(rig);

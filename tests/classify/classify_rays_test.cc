@@ -40,11 +40,19 @@ std::vector<Ray> MoveAndScale(const std::vector<Ray>& rays, const Rigid3d& motio
   return out;
 }
 
+// A line through a random point (N(0, I)) with a uniform direction. One draw per statement: the order of
+// draws inside one expression is unspecified (GCC and clang differ).
+PluckerLine LineThroughRandomPoint(Random* rng) {
+  const Eigen::Vector3d direction = rng->UnitVector3();
+  return PluckerLine::FromPointAndDirection(rng->NormalVector3(), direction);
+}
+
 // A random rigid motion and a scale in [1e-3, 1e3], with |t| independently in [1e-3, 1e3].
 void RandomMotionAndScale(Random* rng, Rigid3d* motion, double* scale) {
   *scale = std::pow(10.0, rng->Uniform(-3.0, 3.0));
   motion->rotation = rng->UniformRotation();
-  motion->translation = rng->UnitVector3() * std::pow(10.0, rng->Uniform(-3.0, 3.0));
+  const double length = std::pow(10.0, rng->Uniform(-3.0, 3.0));
+  motion->translation = rng->UnitVector3() * length;
 }
 
 // Reduced-form residual (MATH.md §2) of a unit-direction line in the canonical frame.
@@ -307,15 +315,19 @@ TEST(ClassifyRays, LengthScaleMakesSmallAxialCamerasCentral) {
 // (s, t, 1) with (s, t) = M (u, v) + c, its direction turned by N(0, noise_rad^2) per axis about (u, v, 0)
 // (which takes it off the class), moved by a random rigid motion.
 std::vector<Ray> GlcRays(const Eigen::Matrix2d& m, const Eigen::Vector2d& c, double noise_rad, Random* rng) {
-  const Rigid3d motion(rng->UniformRotation(), rng->NormalVector3(1.0));
+  const Eigen::Vector3d translation = rng->NormalVector3(1.0);
+  const Rigid3d motion(rng->UniformRotation(), translation);
   std::vector<Ray> rays;
   for (int i = 0; i < 100; ++i) {
-    const Eigen::Vector2d uv(rng->Uniform(-1.0, 1.0), rng->Uniform(-1.0, 1.0));
+    const double v_coord = rng->Uniform(-1.0, 1.0);
+    const Eigen::Vector2d uv(rng->Uniform(-1.0, 1.0), v_coord);
     const Eigen::Vector2d st = m * uv + c;
     const Eigen::Vector3d origin(uv.x(), uv.y(), 0.0);
     const Eigen::Vector3d d = (Eigen::Vector3d(st.x(), st.y(), 1.0) - origin).normalized();
     const Eigen::Vector3d u = d.unitOrthogonal(), v = d.cross(u);
-    const Eigen::Vector3d noisy = d + noise_rad * (rng->Normal() * u + rng->Normal() * v);
+    const double gv = rng->Normal();
+    const double gu = rng->Normal();
+    const Eigen::Vector3d noisy = d + noise_rad * (gu * u + gv * v);
     rays.push_back(Ray(origin, noisy).Transformed(motion));
   }
   return rays;
@@ -355,7 +367,8 @@ TEST(ClassifyRays, GeneralLinearCameras) {
       ClassifyOptions options;
       if (c.expected == CameraClass::kCentralFinite && noise > 0) options.length_scale = 1.0;
       for (int trial = 0; trial < 20; ++trial) {
-        const Eigen::Vector2d offset(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5));
+        const double offset_y = rng.Uniform(-0.5, 0.5);
+        const Eigen::Vector2d offset(rng.Uniform(-0.5, 0.5), offset_y);
         RayClassification result;
         ASSERT_TRUE(ClassifyRays(GlcRays(c.m, offset, noise, &rng), options, &result).ok()) << c.name;
         EXPECT_EQ(result.camera_class, c.expected) << c.name << " noise " << noise << ": " << result.description;
@@ -396,7 +409,12 @@ std::vector<PluckerLine> RandomRaysInPlane(const Eigen::Vector3d& point, const E
   std::vector<PluckerLine> rays;
   for (int i = 0; i < n; ++i) {
     const double phi = rng->Uniform(0.0, 2.0 * M_PI);
-    const Eigen::Vector3d q = through ? point : Eigen::Vector3d(point + rng->Normal() * u + rng->Normal() * v);
+    Eigen::Vector3d q = point;
+    if (!through) {
+      const double b = rng->Normal();
+      const double a = rng->Normal();
+      q = point + a * u + b * v;
+    }
     rays.push_back(PluckerLine::FromPointAndDirection(q, std::cos(phi) * u + std::sin(phi) * v));
   }
   return rays;
@@ -430,8 +448,8 @@ TEST(ClassifyRays, TwoSkewLinesAreDegenerate) {
   Random rng(11);
   int classified = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const PluckerLine l1 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
-    const PluckerLine l2 = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    const PluckerLine l1 = LineThroughRandomPoint(&rng);
+    const PluckerLine l2 = LineThroughRandomPoint(&rng);
     ASSERT_GT(std::abs(IntersectionProduct(l1, l2)), 1e-3);  // skew
     const int copies1 = 1 + static_cast<int>(rng.UniformInt(12));
     std::vector<PluckerLine> lines;

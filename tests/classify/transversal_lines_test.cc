@@ -20,9 +20,13 @@ Vector6d RandomVector6(Random* rng) {
   return x;
 }
 
-Vector6d RandomLine(Random* rng) {
-  return PluckerLine::FromPointAndDirection(rng->NormalVector3(), rng->UnitVector3()).coordinates().normalized();
+// One draw per statement: the order inside one expression is unspecified (GCC and clang differ).
+PluckerLine LineThroughRandomPoint(Random* rng) {
+  const Eigen::Vector3d direction = rng->UnitVector3();
+  return PluckerLine::FromPointAndDirection(rng->NormalVector3(), direction);
 }
+
+Vector6d RandomLine(Random* rng) { return LineThroughRandomPoint(rng).coordinates().normalized(); }
 
 double Angle(const Vector6d& x, const Vector6d& y) {
   return std::acos(std::min(1.0, std::abs(x.normalized().dot(y.normalized()))));
@@ -49,7 +53,8 @@ Matrix6d DesignOf(const std::vector<PluckerLine>& rays) {
 std::vector<PluckerLine> RaysMeeting(const PluckerLine& line, int n, Random* rng) {
   std::vector<PluckerLine> rays;
   for (int i = 0; i < n; ++i) {
-    rays.push_back(PluckerLine::FromPointAndDirection(line.PointAt(rng->Uniform(-2.0, 2.0)), rng->UnitVector3()));
+    const Eigen::Vector3d direction = rng->UnitVector3();
+    rays.push_back(PluckerLine::FromPointAndDirection(line.PointAt(rng->Uniform(-2.0, 2.0)), direction));
   }
   return rays;
 }
@@ -81,7 +86,7 @@ TEST(ProjectToKleinQuadric, GivesTheNearestLine) {
 TEST(RefineTransversal, RecoversTheLineAllRaysMeet) {
   Random rng(2);
   for (int trial = 0; trial < 100; ++trial) {
-    const PluckerLine axis = PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3());
+    const PluckerLine axis = LineThroughRandomPoint(&rng);
     const Matrix6d design = DesignOf(RaysMeeting(axis, 40, &rng));
     const Vector6d truth = axis.coordinates().normalized();
     const Vector6d start = truth + 0.05 * RandomVector6(&rng);
@@ -97,7 +102,7 @@ TEST(RefineTransversal, NeverIncreasesTheCost) {
   Random rng(3);
   for (int trial = 0; trial < 100; ++trial) {
     std::vector<PluckerLine> rays;
-    for (int i = 0; i < 30; ++i) rays.push_back(PluckerLine::FromPointAndDirection(rng.NormalVector3(), rng.UnitVector3()));
+    for (int i = 0; i < 30; ++i) rays.push_back(LineThroughRandomPoint(&rng));
     const Matrix6d design = DesignOf(rays);
     const Vector6d start = RandomLine(&rng);
     const Vector6d refined = RefineTransversal(design, start);

@@ -68,7 +68,8 @@ TEST(ModelWorldCamera, RaysAreTheModelsRaysOfThePixels) {
   Random rng(3);
   int seen = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(1.0, 9.0);
+    const double point_scale = rng.Uniform(1.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray ray;
     if (!camera->RayThrough(point, nullptr, &rng, &ray)) continue;
     ++seen;
@@ -100,7 +101,8 @@ TEST(ModelWorldCamera, RigChoosesAmongTheCamerasThatSeeAndReusesTheSameCamera) {
   Random rng(5);
   std::vector<int> used(centres.size(), 0);
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(4, 8));
+    const double z = rng.Uniform(4, 8), y = rng.Uniform(-2, 2), x = rng.Uniform(-2, 2);  // one draw each
+    const Eigen::Vector3d point(x, y, z);
     Ray ray;
     ASSERT_TRUE(camera->RayThrough(point, nullptr, &rng, &ray)) << point.transpose();
     int k = -1;
@@ -141,7 +143,8 @@ TEST(ModelWorldCamera, AModelInItsOwnFrameIsSeenInItsCanonicalFrame) {
   Random rng(7);
   int seen = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point_local(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(4, 8));
+    const double z = rng.Uniform(4, 8), y = rng.Uniform(-2, 2), x = rng.Uniform(-2, 2);  // one draw each
+    const Eigen::Vector3d point_local(x, y, z);
     Ray ray;
     if (!camera->RayThrough(c * point_local, nullptr, &rng, &ray)) continue;
     ++seen;

@@ -27,7 +27,8 @@ TEST(ShortestDouble, WritesTheShortestText) {
 TEST(ShortestDouble, ReadsBackBitForBit) {
   Random rng(1);
   for (int i = 0; i < 10000; ++i) {
-    const double x = rng.Normal() * std::pow(10.0, rng.Uniform(-30.0, 30.0));
+    const double mantissa = rng.Normal();  // one draw per statement
+    const double x = mantissa * std::pow(10.0, rng.Uniform(-30.0, 30.0));
     const std::string text = ShortestDouble(x);
     const double back = std::strtod(text.c_str(), nullptr);
     EXPECT_EQ(std::memcmp(&x, &back, sizeof(double)), 0) << text;

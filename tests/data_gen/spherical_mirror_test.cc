@@ -32,7 +32,8 @@ double ReflectionResidual(const Eigen::Vector3d& eye, const SphereMirror& mirror
 void RandomGeometry(Random* rng, Eigen::Vector3d* eye, SphereMirror* mirror) {
   mirror->centre = rng->NormalVector3(0.5);
   mirror->radius = rng->Uniform(0.1, 0.5);
-  *eye = mirror->centre + rng->UnitVector3() * mirror->radius * rng->Uniform(1.5, 6.0);
+  const double eye_scale = rng->Uniform(1.5, 6.0);  // one draw per statement
+  *eye = mirror->centre + rng->UnitVector3() * mirror->radius * eye_scale;
 }
 
 TEST(SphericalMirror, ForwardRaysAreRecoveredExactlyOnce) {
@@ -65,7 +66,8 @@ TEST(SphericalMirror, EveryVisiblePointHasOneReflectionObeyingTheLaw) {
     Eigen::Vector3d eye;
     SphereMirror mirror;
     RandomGeometry(&rng, &eye, &mirror);
-    const Eigen::Vector3d point = mirror.centre + rng.UnitVector3() * rng.Uniform(1.05, 10.0) * mirror.radius;
+    const double point_scale = rng.Uniform(1.05, 10.0);  // one draw per statement
+    const Eigen::Vector3d point = mirror.centre + rng.UnitVector3() * point_scale * mirror.radius;
     std::vector<Eigen::Vector3d> hits;
     const int n = ReflectionPoints(eye, mirror, point, &hits);
     ASSERT_LE(n, 1) << "trial " << trial;
@@ -120,7 +122,8 @@ TEST(SphericalMirror, NoReflectionIsMissedOnEitherSideOfTheAxis) {
     Eigen::Vector3d eye;
     SphereMirror mirror;
     RandomGeometry(&rng, &eye, &mirror);
-    const Eigen::Vector3d point = mirror.centre + rng.UnitVector3() * rng.Uniform(1.05, 10.0) * mirror.radius;
+    const double point_scale = rng.Uniform(1.05, 10.0);  // one draw per statement
+    const Eigen::Vector3d point = mirror.centre + rng.UnitVector3() * point_scale * mirror.radius;
     std::vector<Eigen::Vector3d> hits;
     const int n = ReflectionPoints(eye, mirror, point, &hits);
     EXPECT_EQ(n, BruteForceReflectionCount(eye, mirror, point)) << "trial " << trial;
@@ -161,7 +164,8 @@ TEST(SphericalMirrorCamera, RaysMeetTheAxisAndPassThroughThePoint) {
   Random rng(3);
   std::vector<Ray> rays;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double point_scale = rng.Uniform(4.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray ray;
     if (!camera.RayThrough(point, nullptr, &rng, &ray)) continue;
     EXPECT_NEAR(std::abs(ray.origin.norm() - 0.25), 0.0, kPointTol);
@@ -201,7 +205,8 @@ TEST(SphericalMirrorCamera, TwoMirrorsAreNonCentralAndReuseKeepsTheMirror) {
   std::vector<Ray> rays;
   int per_mirror[2] = {0, 0};
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double point_scale = rng.Uniform(4.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray ray;
     if (!camera.RayThrough(point, nullptr, &rng, &ray)) continue;
     const int k = (ray.origin - mirrors[0].centre).norm() < (ray.origin - mirrors[1].centre).norm() ? 0 : 1;

@@ -29,7 +29,8 @@ TEST(PinholeSetCamera, RaysStartAtTheCentreThatSeesThePoint) {
   Random rng(1);
   int seen[2] = {0, 0};
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double point_scale = rng.Uniform(4.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray ray;
     const bool sees0 = AngleBetweenVectors(point - elements[0].centre, Eigen::Vector3d::UnitX()) <= 0.5;
     const bool sees1 = AngleBetweenVectors(point - elements[1].centre, -Eigen::Vector3d::UnitX()) <= 0.5;
@@ -85,7 +86,8 @@ TEST(OrthographicCamera, RaysAreParallelFromTheImagePlane) {
   const OrthographicCamera camera(-20.0);
   Random rng(3);
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double point_scale = rng.Uniform(4.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray ray;
     ASSERT_TRUE(camera.RayThrough(point, nullptr, &rng, &ray));
     EXPECT_EQ(ray.direction, Eigen::Vector3d::UnitZ());
@@ -109,7 +111,8 @@ TEST(SyntheticCameraAdapter, OriginsStayWithinTheLimit) {
   Random rng(4);
   int refused = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::Vector3d point = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double point_scale = rng.Uniform(4.0, 9.0);  // one draw per statement
+    const Eigen::Vector3d point = rng.UnitVector3() * point_scale;
     Ray a, b;
     const bool ok_a = limited.RayThrough(point, nullptr, &rng, &a);
     const bool ok_b = unlimited.RayThrough(point, nullptr, &rng, &b);

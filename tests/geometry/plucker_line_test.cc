@@ -12,8 +12,15 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
+// One draw per statement: the order inside one expression is unspecified (GCC and clang differ).
 PluckerLine RandomLine(Random* rng) {
-  return PluckerLine::FromPointAndDirection(rng->NormalVector3(2.0), rng->UnitVector3());
+  const Eigen::Vector3d direction = rng->UnitVector3();
+  return PluckerLine::FromPointAndDirection(rng->NormalVector3(2.0), direction);
+}
+
+Rigid3d RandomPose(Random* rng, double translation_stddev) {
+  const Eigen::Vector3d translation = rng->NormalVector3(translation_stddev);
+  return Rigid3d(rng->UniformRotation(), translation);
 }
 
 // MATH.md §1: b = a x p for every point p on the line, and the Plücker constraint holds.
@@ -55,7 +62,7 @@ TEST(PluckerLine, ClosestPointToOrigin) {
 TEST(PluckerLine, TransformMatchesMovedPoints) {
   Random rng(12);
   for (int trial = 0; trial < 200; ++trial) {
-    const Rigid3d b_from_a(rng.UniformRotation(), rng.NormalVector3(2.0));
+    const Rigid3d b_from_a = RandomPose(&rng, 2.0);
     const Eigen::Vector3d p = rng.NormalVector3(), q = rng.NormalVector3();
     const PluckerLine l = PluckerLine::FromTwoPoints(p, q);
     const PluckerLine moved = l.Transformed(b_from_a);
@@ -63,7 +70,7 @@ TEST(PluckerLine, TransformMatchesMovedPoints) {
     EXPECT_LT((moved.coordinates() - rebuilt.coordinates()).norm(), 1e-11);
     EXPECT_LT((LineTransformMatrix(b_from_a) * l.coordinates() - moved.coordinates()).norm(), 1e-11);
     // Composition and inversion of line transforms.
-    const Rigid3d c_from_b(rng.UniformRotation(), rng.NormalVector3());
+    const Rigid3d c_from_b = RandomPose(&rng, 1.0);
     EXPECT_LT((moved.Transformed(c_from_b).coordinates() - l.Transformed(c_from_b * b_from_a).coordinates()).norm(),
               1e-11);
     EXPECT_LT((moved.Transformed(b_from_a.Inverse()).coordinates() - l.coordinates()).norm(), 1e-11);

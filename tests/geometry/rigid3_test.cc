@@ -11,7 +11,11 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
-Rigid3d RandomPose(Random* rng) { return Rigid3d(rng->UniformRotation(), rng->NormalVector3()); }
+// One draw per statement: the order inside one expression is unspecified (GCC and clang differ).
+Rigid3d RandomPose(Random* rng) {
+  const Eigen::Vector3d translation = rng->NormalVector3();
+  return Rigid3d(rng->UniformRotation(), translation);
+}
 
 TEST(Rigid3d, ComposeAndInvert) {
   Random rng(1);

@@ -93,8 +93,11 @@ TEST_F(MatchFileTest, RoundTripIsBitExact) {
   Random rng(21);
   PixelMatches m;
   for (int i = 0; i < 2000; ++i) {
-    m.pixels1.emplace_back(rng.Uniform(-10, 4000), rng.Uniform(0, 3000));
-    m.pixels2.emplace_back(rng.Normal() * 1e5, rng.Normal() * 1e-5);
+    // One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
+    const double y1 = rng.Uniform(0, 3000), x1 = rng.Uniform(-10, 4000);
+    m.pixels1.emplace_back(x1, y1);
+    const double y2 = rng.Normal() * 1e-5, x2 = rng.Normal() * 1e5;
+    m.pixels2.emplace_back(x2, y2);
   }
   m.pixels1.emplace_back(-0.0, std::numeric_limits<double>::denorm_min());
   m.pixels2.emplace_back(std::numeric_limits<double>::max(), -std::numeric_limits<double>::max());

@@ -195,7 +195,8 @@ TEST(ResultJson, ReadsTheMinimalRayfileExampleAndIgnoresUnknownKeys) {
 TEST(ResultJson, CameraPoseConvention) {
   CalibrationResult r;
   Random rng(2);
-  const Rigid3d cam2_from_cam1(rng.UniformRotation(), rng.NormalVector3());
+  const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+  const Rigid3d cam2_from_cam1(rng.UniformRotation(), translation);
   r.set_cam2_from_cam1(cam2_from_cam1);
   EXPECT_EQ(r.rotation, cam2_from_cam1.rotation);
   EXPECT_EQ(r.translation, cam2_from_cam1.translation);

@@ -148,7 +148,8 @@ TEST_F(ChunkedFileTest, FileAndTextParsesAgreeAcrossReadChunks) {
     std::vector<double> row(3);
     std::string line;
     for (int k = 0; k < 3; ++k) {
-      row[k] = rng.Normal() * std::pow(10.0, static_cast<int>(rng.UniformInt(41)) - 20);
+      const double mantissa = rng.Normal();  // one draw per statement
+      row[k] = mantissa * std::pow(10.0, static_cast<int>(rng.UniformInt(41)) - 20);
       if (k > 0) line += rng.UniformInt(2) ? ", " : "\t";
       AppendNumber(row[k], &line);
     }

@@ -51,7 +51,10 @@ int Find(const std::vector<RelativePoseCandidate>& c, const Rigid3d& pose, doubl
 TEST(PoseFromAxialEssential, ExactMatrixBothSignsRecoverThePose) {
   Random rng(1);
   for (int trial = 0; trial < 200; ++trial) {
-    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), rng.UnitVector3() * rng.Uniform(0.1, 2.0));
+    // One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
+    const double baseline = rng.Uniform(0.1, 2.0);
+    const Eigen::Vector3d translation = rng.UnitVector3() * baseline;
+    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), translation);
     const double lambda = (trial % 2 == 0 ? 1.0 : -1.0) * rng.Uniform(1e-2, 1e2);
     std::vector<RelativePoseCandidate> c;
     ASSERT_EQ(PoseFromAxialEssential(AxialFromPose(pose, lambda), &c), 2);
@@ -139,7 +142,10 @@ TEST(PoseFromAxialEssential, RejectsInvalidInput) {
 TEST(PoseFromAxialInfiniteEssential, ExactMatrixBothSignsRecoverThePose) {
   Random rng(4);
   for (int trial = 0; trial < 200; ++trial) {
-    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), rng.UnitVector3() * rng.Uniform(0.1, 2.0));
+    // One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
+    const double baseline = rng.Uniform(0.1, 2.0);
+    const Eigen::Vector3d translation = rng.UnitVector3() * baseline;
+    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), translation);
     const double lambda = (trial % 2 == 0 ? 1.0 : -1.0) * rng.Uniform(1e-2, 1e2);
     std::vector<RelativePoseCandidate> c;
     ASSERT_EQ(PoseFromAxialInfiniteEssential(AxialInfiniteFromPose(pose, lambda), &c), 2);

@@ -15,7 +15,10 @@ namespace {
 constexpr double kTol = 1e-12;
 
 Rigid3d RandomPose(Random* rng) {
-  return Rigid3d(rng->RotationWithAngle(rng->Uniform(0.0, M_PI)), rng->UnitVector3() * rng->Uniform(0.5, 1.5));
+  // One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
+  const double baseline = rng->Uniform(0.5, 1.5);
+  const Eigen::Vector3d translation = rng->UnitVector3() * baseline;
+  return Rigid3d(rng->RotationWithAngle(rng->Uniform(0.0, M_PI)), translation);
 }
 
 ReducedEssential FiniteEssential(const Eigen::Matrix3d& e) {
@@ -155,9 +158,10 @@ TEST(PoseFromCentralInfiniteEssential, TheUnobservableFamilyHasOneEssentialMatri
       const Eigen::Matrix3d r = (Eigen::AngleAxisd(o.alpha, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(beta, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(o.gamma, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+      const double t_z = rng.Normal(), t_par = rng.Normal();  // one draw each
       const Eigen::Vector3d t = o.t_perp * Eigen::Vector3d(-std::sin(o.alpha), std::cos(o.alpha), 0.0) +
-                                rng.Normal() * Eigen::Vector3d(std::cos(o.alpha), std::sin(o.alpha), 0.0) +
-                                rng.Normal() * Eigen::Vector3d::UnitZ();
+                                t_par * Eigen::Vector3d(std::cos(o.alpha), std::sin(o.alpha), 0.0) +
+                                t_z * Eigen::Vector3d::UnitZ();
       const Eigen::Matrix3d e = InfiniteEssential(Rigid3d(r, t)).matrix;
       // e = sin(beta) / sin(beta_true) e_true.
       const double ratio = std::sin(beta) / Eigen::Vector2d(truth.rotation(0, 2), truth.rotation(1, 2)).norm();

@@ -26,7 +26,10 @@ ReducedEssential FromPose(const Rigid3d& pose, double lambda) {
 TEST(PoseFromNoncentralEssential, ExactMatrixAnyScaleAndSign) {
   Random rng(1);
   for (int trial = 0; trial < 100; ++trial) {
-    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), rng.UnitVector3() * rng.Uniform(0.0, 2.0));
+    // One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
+    const double baseline = rng.Uniform(0.0, 2.0);
+    const Eigen::Vector3d translation = rng.UnitVector3() * baseline;
+    const Rigid3d pose(rng.RotationWithAngle(rng.Uniform(0.0, M_PI)), translation);
     const double lambda = (trial % 2 == 0 ? 1.0 : -1.0) * rng.Uniform(1e-3, 1e3);
     std::vector<RelativePoseCandidate> c;
     ASSERT_EQ(PoseFromNoncentralEssential(FromPose(pose, lambda), &c), 1);

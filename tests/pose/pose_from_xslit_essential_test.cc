@@ -132,7 +132,8 @@ SyntheticScene WithMathNoise(const SyntheticScene& clean, double sigma, uint64_t
     for (int v = 0; v < 2 && ok; ++v) {
       const Eigen::Vector3d d = rays[v]->direction.normalized();
       const Eigen::Vector3d a = d.unitOrthogonal(), b = d.cross(a);
-      const Eigen::Vector3d moved = x[v] + sigma * x[v].norm() * (rng.Normal() * a + rng.Normal() * b);
+      const double gb = rng.Normal(), ga = rng.Normal();  // one draw each
+      const Eigen::Vector3d moved = x[v] + sigma * x[v].norm() * (ga * a + gb * b);
       ok = clean.camera.RayThrough(moved, rays[v], &rng, &out[v]);
     }
     if (!ok) continue;  // the displaced point came too close to a slit (rare)
@@ -351,9 +352,11 @@ TwoCameraData MakeTwoCameraData(CameraClass camera_class, int n, Random* rng) {
   TwoCameraData d;
   d.cam1 = SyntheticCamera::Random(camera_class, rng);
   d.cam2 = SyntheticCamera::Random(camera_class, rng);
-  d.cam2_from_cam1 = Rigid3d(rng->RotationWithAngle(rng->Uniform(0.3, 2.5)), rng->UnitVector3());
+  const Eigen::Vector3d translation = rng->UnitVector3();  // one draw per statement
+  d.cam2_from_cam1 = Rigid3d(rng->RotationWithAngle(rng->Uniform(0.3, 2.5)), translation);
   while (static_cast<int>(d.rays1.size()) < n) {
-    const Eigen::Vector3d x1 = rng->UnitVector3() * rng->Uniform(4.0, 9.0);
+    const double depth = rng->Uniform(4.0, 9.0);
+    const Eigen::Vector3d x1 = rng->UnitVector3() * depth;
     Ray ray1, ray2;
     if (!d.cam1.RayThrough(x1, nullptr, rng, &ray1) || !d.cam2.RayThrough(d.cam2_from_cam1 * x1, nullptr, rng, &ray2)) {
       continue;

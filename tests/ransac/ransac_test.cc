@@ -46,10 +46,12 @@ LineEstimator MakeData(double outlier_ratio, int n, uint64_t seed, std::vector<c
     const bool out = rng.Uniform() < outlier_ratio;
     is_outlier->push_back(out);
     if (out) {
-      e.points.emplace_back(rng.Uniform(-10, 10), rng.Uniform(-10, 10));
+      const double y = rng.Uniform(-10, 10), x = rng.Uniform(-10, 10);  // one draw each
+      e.points.emplace_back(x, y);
     } else {
       const Eigen::Vector2d normal(-dir.y(), dir.x());
-      e.points.push_back(base + rng.Uniform(-10, 10) * dir + rng.Normal(0, 0.01) * normal);
+      const double off = rng.Normal(0, 0.01), along = rng.Uniform(-10, 10);  // one draw each
+      e.points.push_back(base + along * dir + off * normal);
     }
   }
   return e;

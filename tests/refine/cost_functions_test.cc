@@ -37,7 +37,8 @@ constexpr double kPointScale = 2.5;
 TEST(AngleVector, NormIsTheAngleAndDirectionIsTheTangent) {
   Random rng(1);
   for (int trial = 0; trial < 500; ++trial) {
-    const Ray ray(rng.NormalVector3(), rng.NormalVector3());
+    const Eigen::Vector3d direction = rng.NormalVector3();  // one draw per statement
+    const Ray ray(rng.NormalVector3(), direction);
     const internal::ObservedRay obs(ray);
     EXPECT_NEAR(obs.u.cross(obs.v).dot(obs.direction), 1.0, kExactTol);
     // Any direction, including behind the ray (angles up to pi).

@@ -33,7 +33,8 @@ TEST(PoseManifolds, SatisfyCeresInvariants) {
       const std::unique_ptr<ceres::Manifold> manifold = CreatePoseManifold(c, d1, d2);
       ASSERT_EQ(manifold->AmbientSize(), kPoseBlockSize);
       ASSERT_EQ(manifold->TangentSize(), PoseTangentSize(c));
-      const Eigen::VectorXd x = PoseVector(rng.UniformRotation(), rng.NormalVector3());
+      const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+      const Eigen::VectorXd x = PoseVector(rng.UniformRotation(), translation);
       Eigen::VectorXd delta(manifold->TangentSize());
       for (int i = 0; i < delta.size(); ++i) delta(i) = rng.Normal(0.0, 0.3);
       Eigen::VectorXd y(kPoseBlockSize);
@@ -62,7 +63,9 @@ TEST(OrthographicPoseParametrization, MovesOnlyTheObservableComponents) {
     const double t_par = rng.Normal(), t_perp = rng.Normal(), t3 = rng.Normal();
     const Eigen::VectorXd x =
         PoseVector(rz(alpha) * ry(beta) * rz(gamma), rz(alpha) * Eigen::Vector3d(t_par, t_perp, t3));
-    const Eigen::Vector3d delta(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), rng.Normal());
+    // One draw each (the order inside one expression is unspecified: GCC and clang differ).
+    const double d_t_perp = rng.Normal(), d_gamma = rng.Uniform(-0.5, 0.5), d_alpha = rng.Uniform(-0.5, 0.5);
+    const Eigen::Vector3d delta(d_alpha, d_gamma, d_t_perp);
     Eigen::VectorXd y(kPoseBlockSize);
     ASSERT_TRUE(manifold->Plus(x.data(), delta.data(), y.data()));
     const Eigen::Matrix3d expected_r = rz(alpha + delta(0)) * ry(beta) * rz(gamma + delta(1));

@@ -34,9 +34,11 @@ inline Eigen::Matrix<double, 6, 1> PoseError(const Rigid3d& estimate, const Rigi
 
 // The truth moved by a rotation of exactly rotation_rad about a random axis (on the left) and a translation
 // change of relative size translation_fraction * |t| in a random direction.
+// One draw per statement (the order inside one expression is unspecified: GCC and clang differ).
 inline Rigid3d PerturbPose(const Rigid3d& truth, double rotation_rad, double translation_fraction, Random* rng) {
+  const Eigen::Vector3d direction = rng->UnitVector3();
   return Rigid3d(rng->RotationWithAngle(rotation_rad) * truth.rotation,
-                 truth.translation + translation_fraction * truth.translation.norm() * rng->UnitVector3());
+                 truth.translation + translation_fraction * truth.translation.norm() * direction);
 }
 
 // Direction noise of MakeSyntheticScene for rays that keep their origin (non-central rigs, axial, central-finite):

@@ -114,7 +114,8 @@ TEST(AxialInfinite11pt, SameInfiniteAxisFlagsTheLostComponents) {
     const SyntheticCamera cam = SyntheticCamera::Random(kClass, &rng);
     const bool flip = trial % 2 == 1;  // R e1 = -e1
     const Eigen::Matrix3d r = (flip ? rz_pi : Eigen::Matrix3d::Identity()) * Rx(rng.Uniform(-M_PI, M_PI));
-    const Rigid3d pose(r, rng.UnitVector3() * rng.Uniform(0.5, 1.5));
+    const double baseline = rng.Uniform(0.5, 1.5);  // one draw per statement
+    const Rigid3d pose(r, rng.UnitVector3() * baseline);
     const test::Problem p = test::MakeProblemWithPose(cam, pose, 60, 200 + trial);
     const test::Outcome o = test::Solve(kClass, p);
     ASSERT_EQ(o.num_solutions, 1) << o.diagnostics.status.ToString();

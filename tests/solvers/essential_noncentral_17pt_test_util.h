@@ -36,7 +36,9 @@ inline Rigid3d RandomCanonicalMotion(CameraClass c, Random* rng) {
   if (c == CameraClass::kAxialInfinite) {
     return Rigid3d(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix(), rng->NormalVector3(1.0));
   }
-  return Rigid3d(rng->UniformRotation(), rng->NormalVector3(1.0));
+  // One draw per statement: the order inside one expression is unspecified (GCC and clang differ).
+  const Eigen::Vector3d translation = rng->NormalVector3(1.0);
+  return Rigid3d(rng->UniformRotation(), translation);
 }
 
 // Two views' rays and the ground truth cam2_from_cam1 in the frames of those rays.
@@ -73,7 +75,8 @@ inline Problem MakeProblemWithPose(const SyntheticCamera& camera, const Rigid3d&
   Problem p;
   p.truth = pose;
   while (static_cast<int>(p.rays1.size()) < n) {
-    const Eigen::Vector3d x1 = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+    const double depth = rng.Uniform(4.0, 9.0);
+    const Eigen::Vector3d x1 = rng.UnitVector3() * depth;
     Ray r1, r2;
     if (!camera.RayThrough(x1, nullptr, &rng, &r1) || !camera.RayThrough(pose * x1, nullptr, &rng, &r2)) continue;
     p.rays1.push_back(r1);

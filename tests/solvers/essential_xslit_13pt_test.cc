@@ -71,7 +71,8 @@ TEST(EssentialXSlit13pt, LiftAndMatrixMatchSturmsForm) {
 TEST(EssentialXSlit13pt, MatrixIsTheLiftedGeneralizedEssential) {
   Random rng(2);
   for (int trial = 0; trial < 50; ++trial) {
-    const Rigid3d pose(rng.UniformRotation(), rng.NormalVector3());
+    const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+    const Rigid3d pose(rng.UniformRotation(), translation);
     XSlitFiniteFiniteParameters p;
     p.w1 = rng.Normal();
     p.y1 = rng.Uniform(0.5, 1.5);
@@ -132,10 +133,12 @@ TEST(EssentialXSlit13pt, DifferentCamerasInTheTwoViews) {
   for (int trial = 0; trial < 50; ++trial) {
     const SyntheticCamera cam1 = SyntheticCamera::Random(CameraClass::kXSlitFiniteFinite, &rng);
     const SyntheticCamera cam2 = SyntheticCamera::Random(CameraClass::kXSlitFiniteFinite, &rng);
-    const Rigid3d pose(rng.UniformRotation(), rng.UnitVector3());
+    const Eigen::Vector3d translation = rng.UnitVector3();  // one draw per statement
+    const Rigid3d pose(rng.UniformRotation(), translation);
     std::vector<PluckerLine> rays1, rays2;
     while (rays1.size() < 20) {
-      const Eigen::Vector3d x1 = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+      const double depth = rng.Uniform(4.0, 9.0);
+      const Eigen::Vector3d x1 = rng.UnitVector3() * depth;
       Ray ray1, ray2;
       if (!cam1.RayThrough(x1, nullptr, &rng, &ray1) || !cam2.RayThrough(pose * x1, nullptr, &rng, &ray2)) continue;
       rays1.push_back(ray1.ToPlucker());

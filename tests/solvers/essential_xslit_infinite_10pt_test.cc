@@ -73,7 +73,8 @@ TEST(EssentialXSlitInfinite10pt, LiftAndMatrixMatchSturmsForm) {
 TEST(EssentialXSlitInfinite10pt, MatrixIsTheLiftedGeneralizedEssential) {
   Random rng(2);
   for (int trial = 0; trial < 50; ++trial) {
-    const Rigid3d pose(rng.UniformRotation(), rng.NormalVector3());
+    const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+    const Rigid3d pose(rng.UniformRotation(), translation);
     XSlitFiniteInfiniteParameters p;
     p.w1 = rng.Normal();
     p.w2 = rng.Normal();
@@ -88,7 +89,8 @@ TEST(EssentialXSlitInfinite10pt, MatrixIsTheLiftedGeneralizedEssential) {
 TEST(EssentialXSlitInfinite10pt, FlippingAViewNegatesTheMatrix) {
   Random rng(3);
   for (int trial = 0; trial < 50; ++trial) {
-    const Rigid3d pose(rng.UniformRotation(), rng.NormalVector3());
+    const Eigen::Vector3d translation = rng.NormalVector3();  // one draw per statement
+    const Rigid3d pose(rng.UniformRotation(), translation);
     XSlitFiniteInfiniteParameters p;
     p.w1 = rng.Uniform(-2.0, 2.0);
     p.w2 = rng.Uniform(-2.0, 2.0);
@@ -135,15 +137,20 @@ TEST(EssentialXSlitInfinite10pt, DifferentCamerasAndOffCentreFrames) {
   for (int trial = 0; trial < 50; ++trial) {
     const SyntheticCamera cam1 = SyntheticCamera::Random(CameraClass::kXSlitFiniteInfinite, &rng);
     const SyntheticCamera cam2 = SyntheticCamera::Random(CameraClass::kXSlitFiniteInfinite, &rng);
-    const Rigid3d pose(rng.UniformRotation(), rng.UnitVector3());
+    const Eigen::Vector3d translation = rng.UnitVector3();  // one draw per statement
+    const Rigid3d pose(rng.UniformRotation(), translation);
     // Frames moved along the slit by 10 to 20 units: X_i' = X_i + d_i e3.
-    auto offset = [&rng]() { return rng.Uniform(10.0, 20.0) * (rng.Uniform() < 0.5 ? -1.0 : 1.0); };
+    auto offset = [&rng]() {
+      const double magnitude = rng.Uniform(10.0, 20.0);
+      return magnitude * (rng.Uniform() < 0.5 ? -1.0 : 1.0);
+    };
     const double d1 = offset(), d2 = offset();
     const Rigid3d shift1(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, d1));
     const Rigid3d shift2(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, d2));
     std::vector<PluckerLine> rays1, rays2;
     while (rays1.size() < 20) {
-      const Eigen::Vector3d x1 = rng.UnitVector3() * rng.Uniform(4.0, 9.0);
+      const double depth = rng.Uniform(4.0, 9.0);
+      const Eigen::Vector3d x1 = rng.UnitVector3() * depth;
       Ray ray1, ray2;
       if (!cam1.RayThrough(x1, nullptr, &rng, &ray1) || !cam2.RayThrough(pose * x1, nullptr, &rng, &ray2)) continue;
       rays1.push_back(ray1.ToPlucker().Transformed(shift1));
