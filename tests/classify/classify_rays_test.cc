@@ -449,8 +449,8 @@ TEST(ClassifyRays, TwoSkewLinesAreDegenerate) {
   int classified = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const PluckerLine l1 = LineThroughRandomPoint(&rng);
-    const PluckerLine l2 = LineThroughRandomPoint(&rng);
-    ASSERT_GT(std::abs(IntersectionProduct(l1, l2)), 1e-3);  // skew
+    PluckerLine l2 = LineThroughRandomPoint(&rng);
+    while (std::abs(IntersectionProduct(l1, l2)) <= 1e-3) l2 = LineThroughRandomPoint(&rng);  // skew lines only
     const int copies1 = 1 + static_cast<int>(rng.UniformInt(12));
     std::vector<PluckerLine> lines;
     for (int i = 0; i < 13; ++i) {
