@@ -99,7 +99,8 @@ TEST(EpiGlcCamera, RaysSpanThreePluckerDimensions) {
   const std::unique_ptr<EpiGlcCamera> camera = EpiGlcCamera::Draw(&rng);
   Eigen::Matrix<double, Eigen::Dynamic, 6> rows(60, 6);
   for (int i = 0; i < 60; ++i) {
-    const Eigen::Vector2d pixel(rng.Uniform(0.0, 639.0), rng.Uniform(0.0, 479.0));
+    const double y = rng.Uniform(0.0, 479.0);  // one draw per statement (y first: GCC's order of the old form)
+    const Eigen::Vector2d pixel(rng.Uniform(0.0, 639.0), y);
     const PluckerLine l = camera->LocalRayOfPixel(pixel).ToPlucker().Normalized();
     rows.row(i) << l.direction().transpose(), l.moment().transpose();
   }
