@@ -29,6 +29,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 export CCACHE_BASEDIR="$PWD"
+# -gline-tables-only makes ccache hash the build directory by default; paths are relative to CCACHE_BASEDIR, so
+# other checkouts (fresh clones) can share the cache.
+export CCACHE_NOHASHDIR=1
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DNCSFM_BUILD_FUZZERS=ON -DNCSFM_BUILD_TESTS=ON \
   -DNCSFM_BUILD_APPS=ON -DNCSFM_BUILD_BENCHMARKS=OFF > /dev/null
