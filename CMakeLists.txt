@@ -30,23 +30,23 @@ endif()
 # does return 16-byte aligned blocks on x86-64 (its chunks and redzones are multiples of 16), so
 # restoring Eigen's default keeps the sanitized code ABI-compatible with those libraries.
 set(NCSFM_SANITIZER_DEFINES -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
-# Fuzzers: every target is instrumented for coverage (fuzzer-no-link) and sanitized (fuzzing implies
-# NCSFM_ENABLE_SANITIZERS); only the fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt), so one build
-# directory holds both the sanitized unit tests and the fuzzers (scripts/sanitize.sh, scripts/fuzz.sh).
-set(NCSFM_FUZZING OFF)
-if(NCSFM_BUILD_FUZZERS)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    set(NCSFM_FUZZING ON)
-    set(NCSFM_ENABLE_SANITIZERS ON)
-    add_compile_options(-fsanitize=fuzzer-no-link)
-  else()
-    message(WARNING "NCSFM_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14); fuzz/ is skipped")
-  endif()
-endif()
 if(NCSFM_ENABLE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       ${NCSFM_SANITIZER_DEFINES})
   add_link_options(-fsanitize=address,undefined)
+endif()
+# Fuzzers: every library is instrumented for coverage (fuzzer-no-link) and sanitized; only the fuzz
+# targets link libFuzzer's main (fuzz/CMakeLists.txt).
+set(NCSFM_FUZZING OFF)
+if(NCSFM_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(NCSFM_FUZZING ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined ${NCSFM_SANITIZER_DEFINES})
+    add_link_options(-fsanitize=address,undefined)
+  else()
+    message(WARNING "NCSFM_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14); fuzz/ is skipped")
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
