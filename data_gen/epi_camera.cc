@@ -29,16 +29,6 @@ constexpr double kPlaneTolerance = 1e-9;
 // Project: the ray's 2PP coordinates must be an affine combination of the generators to this, relative.
 constexpr double kAffineTolerance = 1e-9;
 
-CameraParameter Scalar(const std::string& name, double v) {
-  Eigen::MatrixXd m(1, 1);
-  m(0, 0) = v;
-  return {name, m, Shape::kScalar};
-}
-
-CameraParameter List(const std::string& name, const Eigen::VectorXd& v) {
-  return {name, Eigen::MatrixXd(v.transpose()), Shape::kList};
-}
-
 }  // namespace
 
 std::unique_ptr<EpiGlcCamera> EpiGlcCamera::Draw(ncsfm::Random* rng) {
@@ -138,14 +128,7 @@ bool EpiGlcCamera::RayThrough(const Eigen::Vector3d& point, const Ray* reuse, nc
   }
   const Eigen::Vector2d pixel = pixel0 + lambda * step;
   if (!InImage(pixel)) return false;
-  const Ray local = LocalRayOfPixel(pixel);
-  const Eigen::Vector3d v = p - local.origin;
-  const Eigen::Vector3d d = local.direction.normalized();
-  const double along = v.dot(d);
-  if (!(along >= kWorldMinClearance)) return false;
-  if (!((v - along * d).norm() <= kModelRayThroughTolerance * v.norm())) return false;
-  *ray = local.Transformed(camera_from_local_);
-  return ray->origin.allFinite() && ray->direction.allFinite();
+  return AcceptRayThrough(LocalRayOfPixel(pixel), p, camera_from_local_, ray);
 }
 
 bool EpiGlcCamera::Project(const Ray& ray, Eigen::Vector2d* pixel) const {
@@ -167,18 +150,21 @@ bool EpiGlcCamera::Project(const Ray& ray, Eigen::Vector2d* pixel) const {
 }
 
 std::vector<CameraParameter> EpiGlcCamera::Parameters() const {
-  std::vector<CameraParameter> out = {Scalar("width", params_.width), Scalar("height", params_.height),
-                                      Scalar("f", params_.f), Scalar("cx", params_.cx), Scalar("cy", params_.cy)};
+  std::vector<CameraParameter> out = {ScalarParameter("width", params_.width), ScalarParameter("height", params_.height),
+                                      ScalarParameter("f", params_.f), ScalarParameter("cx", params_.cx),
+                                      ScalarParameter("cy", params_.cy)};
   for (int i = 0; i < 3; ++i) {
     const char* names[] = {"s", "t", "u", "v"};
-    for (int k = 0; k < 4; ++k) out.push_back(Scalar(names[k] + std::to_string(i + 1), params_.generators[i](k)));
+    for (int k = 0; k < 4; ++k) {
+      out.push_back(ScalarParameter(names[k] + std::to_string(i + 1), params_.generators[i](k)));
+    }
   }
-  out.push_back(List("glc_line_direction_e", line_direction_));
-  out.push_back(List("glc_tilt_c", tilt_));
-  out.push_back(Scalar("glc_half_width_u", half_width_u_));
-  out.push_back(Scalar("glc_direction_spread_v", direction_spread_v_));
+  out.push_back(ListParameter("glc_line_direction_e", line_direction_));
+  out.push_back(ListParameter("glc_tilt_c", tilt_));
+  out.push_back(ScalarParameter("glc_half_width_u", half_width_u_));
+  out.push_back(ScalarParameter("glc_direction_spread_v", direction_spread_v_));
   out.push_back({"model_camera_from_local_rotation", camera_from_local_.rotation, Shape::kRows});
-  out.push_back(List("model_camera_from_local_translation", camera_from_local_.translation));
+  out.push_back(ListParameter("model_camera_from_local_translation", camera_from_local_.translation));
   return out;
 }
 

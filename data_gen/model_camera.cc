@@ -17,12 +17,6 @@ constexpr double kProjectionDistance = 10.0;
 // inversion (rad for directions, m for the origin's offset from the line).
 constexpr double kRayRoundTripTol = 1e-7;
 
-CameraParameter Scalar(const std::string& name, double v) {
-  Eigen::MatrixXd m(1, 1);
-  m(0, 0) = v;
-  return {name, m, Shape::kScalar};
-}
-
 bool SameLine(const Ray& a, const Ray& b) {
   const Eigen::Vector3d da = a.direction.normalized(), db = b.direction.normalized();
   if (!(da.dot(db) > 0.0) || !(da.cross(db).norm() <= kRayRoundTripTol)) return false;
@@ -31,6 +25,16 @@ bool SameLine(const Ray& a, const Ray& b) {
 }
 
 }  // namespace
+
+bool AcceptRayThrough(const Ray& local, const Eigen::Vector3d& p, const Rigid3d& out_from_local, Ray* ray) {
+  const Eigen::Vector3d v = p - local.origin;
+  const Eigen::Vector3d d = local.direction.normalized();
+  const double along = v.dot(d);
+  if (!(along >= kWorldMinClearance)) return false;
+  if (!((v - along * d).norm() <= kModelRayThroughTolerance * v.norm())) return false;
+  *ray = local.Transformed(out_from_local);
+  return ray->origin.allFinite() && ray->direction.allFinite();
+}
 
 std::unique_ptr<ModelWorldCamera> ModelWorldCamera::Create(std::shared_ptr<const CameraModel> model,
                                                            std::vector<CameraParameter> parameters,
@@ -101,13 +105,7 @@ bool ModelWorldCamera::RayThrough(const Eigen::Vector3d& point, const Ray* reuse
   }
   Ray local;
   if (!model_->PixelToRay(pixel, &local)) return false;
-  const Eigen::Vector3d v = p - local.origin;
-  const Eigen::Vector3d d = local.direction.normalized();
-  const double along = v.dot(d);
-  if (!(along >= kWorldMinClearance)) return false;
-  if (!((v - along * d).norm() <= kModelRayThroughTolerance * v.norm())) return false;
-  *ray = local.Transformed(frame_.canonical_from_local);
-  return ray->origin.allFinite() && ray->direction.allFinite();
+  return AcceptRayThrough(local, p, frame_.canonical_from_local, ray);
 }
 
 std::optional<Eigen::Vector3d> ModelWorldCamera::PreferredViewDirection() const {
@@ -131,10 +129,11 @@ bool ModelWorldCamera::Project(const Ray& ray, Eigen::Vector2d* pixel) const {
 }
 
 std::vector<CameraParameter> ModelWorldCamera::Parameters() const {
-  std::vector<CameraParameter> params = {Scalar("width", model_->width()), Scalar("height", model_->height())};
+  std::vector<CameraParameter> params = {ScalarParameter("width", model_->width()),
+                                         ScalarParameter("height", model_->height())};
   const std::vector<std::string> names = model_->ParamNames();
   const std::vector<double> values = model_->Params();
-  for (size_t i = 0; i < names.size() && i < values.size(); ++i) params.push_back(Scalar(names[i], values[i]));
+  for (size_t i = 0; i < names.size() && i < values.size(); ++i) params.push_back(ScalarParameter(names[i], values[i]));
   params.insert(params.end(), parameters_.begin(), parameters_.end());
   if (!rig_centres_.empty()) {
     Eigen::MatrixXd centres(static_cast<int>(rig_centres_.size()), 3);
@@ -144,8 +143,7 @@ std::vector<CameraParameter> ModelWorldCamera::Parameters() const {
     params.push_back({"centres", centres, Shape::kRows});
   }
   params.push_back({"model_canonical_from_local_rotation", frame_.canonical_from_local.rotation, Shape::kRows});
-  params.push_back({"model_canonical_from_local_translation",
-                    Eigen::MatrixXd(frame_.canonical_from_local.translation.transpose()), Shape::kList});
+  params.push_back(ListParameter("model_canonical_from_local_translation", frame_.canonical_from_local.translation));
   return params;
 }
 

@@ -32,6 +32,11 @@ namespace ncsfm {
 // direction, fisheye) too.
 inline constexpr double kModelRayThroughTolerance = 1e-8;
 
+// True if the camera's ray `local` (from a pixel) sees the point p (same frame as the ray): p lies at least
+// kWorldMinClearance along it and within kModelRayThroughTolerance of it. *ray is then `local` moved by
+// out_from_local (and must be finite).
+bool AcceptRayThrough(const Ray& local, const Eigen::Vector3d& p, const Rigid3d& out_from_local, Ray* ray);
+
 class ModelWorldCamera : public WorldCamera {
  public:
   // nullptr (with *error) if `model` is null. `parameters` are extra named values for the truth file

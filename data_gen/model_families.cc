@@ -40,12 +40,6 @@ std::unique_ptr<WorldCamera> ModelCamera(std::unique_ptr<CameraModel> model, std
   return camera;
 }
 
-CameraParameter Scalar(const std::string& name, double v) {
-  Eigen::MatrixXd m(1, 1);
-  m(0, 0) = v;
-  return {name, m, CameraParameter::Shape::kScalar};
-}
-
 double RandomSign(Random* rng) { return rng->Uniform() < 0.5 ? -1.0 : 1.0; }
 
 Eigen::Matrix2d Rotation2(double angle) {
@@ -140,8 +134,9 @@ std::unique_ptr<WorldCamera> MakeGlcCamera(GlcType type, Random* rng) {
                                    << GlcTypeName(type);
   Eigen::MatrixXd jm = j;
   std::vector<CameraParameter> extra = {{"glc_map_J", jm, CameraParameter::Shape::kRows},
-                                        {"glc_map_c", Eigen::MatrixXd(c.transpose()), CameraParameter::Shape::kList},
-                                        Scalar("glc_half_width_u", hu), Scalar("glc_half_width_v", hv)};
+                                        ListParameter("glc_map_c", c),
+                                        ScalarParameter("glc_half_width_u", hu),
+                                        ScalarParameter("glc_half_width_v", hv)};
   return ModelCamera(std::move(model), std::move(extra));
 }
 
@@ -195,12 +190,12 @@ std::unique_ptr<WorldCamera> MakeGridCamera(GridCameraKind kind, Random* rng) {
   std::unique_ptr<GenericGridModel> model =
       GenericGridModel::Create(kGridImageSize, kGridImageSize, std::move(grid), declared, GenericGridOptions(), &error);
   CHECK(model != nullptr) << error;
-  std::vector<CameraParameter> extra = {Scalar("grid_nodes_per_axis", kGridNodes),
-                                        Scalar("fisheye_f_px", fp.fx),
-                                        Scalar("fisheye_k1", fp.k1),
-                                        Scalar("fisheye_half_fov_deg", half_fov * 180.0 / M_PI)};
-  if (kind != GridCameraKind::kFisheye) extra.push_back(Scalar("pupil_shift_m", pupil_shift));
-  if (kind == GridCameraKind::kNonCentral) extra.push_back(Scalar("tangential_shift_m", tangential_shift));
+  std::vector<CameraParameter> extra = {ScalarParameter("grid_nodes_per_axis", kGridNodes),
+                                        ScalarParameter("fisheye_f_px", fp.fx),
+                                        ScalarParameter("fisheye_k1", fp.k1),
+                                        ScalarParameter("fisheye_half_fov_deg", half_fov * 180.0 / M_PI)};
+  if (kind != GridCameraKind::kFisheye) extra.push_back(ScalarParameter("pupil_shift_m", pupil_shift));
+  if (kind == GridCameraKind::kNonCentral) extra.push_back(ScalarParameter("tangential_shift_m", tangential_shift));
   return ModelCamera(std::move(model), std::move(extra));
 }
 

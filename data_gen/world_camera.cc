@@ -11,16 +11,6 @@ namespace {
 
 using Shape = CameraParameter::Shape;
 
-CameraParameter Scalar(const std::string& name, double v) {
-  Eigen::MatrixXd m(1, 1);
-  m(0, 0) = v;
-  return {name, m, Shape::kScalar};
-}
-
-CameraParameter Row(const std::string& name, const Eigen::Vector3d& v) {
-  return {name, Eigen::MatrixXd(v.transpose()), Shape::kList};
-}
-
 }  // namespace
 
 PinholeSetCamera::PinholeSetCamera(CameraClass camera_class, std::vector<PinholeElement> elements,
@@ -85,7 +75,7 @@ std::vector<CameraParameter> PinholeSetCamera::Parameters() const {
   std::vector<CameraParameter> p = {{"centres", centres, Shape::kRows},
                                     {"optical_axes", axes, Shape::kRows},
                                     {"max_view_angle_deg", fov, Shape::kList}};
-  if (HasPixelModel()) p.push_back(Scalar("focal_px", focal_px_));
+  if (HasPixelModel()) p.push_back(ScalarParameter("focal_px", focal_px_));
   return p;
 }
 
@@ -97,7 +87,7 @@ bool OrthographicCamera::RayThrough(const Eigen::Vector3d& point, const Ray* /*r
 }
 
 std::vector<CameraParameter> OrthographicCamera::Parameters() const {
-  return {Row("direction", Eigen::Vector3d::UnitZ()), Scalar("image_plane_z", image_plane_z_)};
+  return {ListParameter("direction", Eigen::Vector3d::UnitZ()), ScalarParameter("image_plane_z", image_plane_z_)};
 }
 
 bool SyntheticCameraAdapter::RayThrough(const Eigen::Vector3d& point, const Ray* reuse, Random* rng,
@@ -109,33 +99,34 @@ bool SyntheticCameraAdapter::RayThrough(const Eigen::Vector3d& point, const Ray*
 
 std::vector<CameraParameter> SyntheticCameraAdapter::Parameters() const {
   std::vector<CameraParameter> p = ClassParameters();
-  p.push_back(Scalar("max_origin_distance", max_origin_distance_));
+  p.push_back(ScalarParameter("max_origin_distance", max_origin_distance_));
   return p;
 }
 
 std::vector<CameraParameter> SyntheticCameraAdapter::ClassParameters() const {
   switch (camera_.camera_class) {
     case CameraClass::kAxialInfinite:
-      return {Row("infinite_axis_normal", Eigen::Vector3d::UnitX())};
+      return {ListParameter("infinite_axis_normal", Eigen::Vector3d::UnitX())};
     case CameraClass::kXSlitFiniteFinite:
-      return {Row("slit_a_direction", Eigen::Vector3d::UnitZ()),
-              Row("slit_b_point", Eigen::Vector3d(0.0, camera_.xslit_y, 0.0)),
-              Row("slit_b_direction", camera_.second_slit_direction.normalized())};
+      return {ListParameter("slit_a_direction", Eigen::Vector3d::UnitZ()),
+              ListParameter("slit_b_point", Eigen::Vector3d(0.0, camera_.xslit_y, 0.0)),
+              ListParameter("slit_b_direction", camera_.second_slit_direction.normalized())};
     case CameraClass::kXSlitFiniteInfinite: {
       const double th = camera_.pushbroom_theta;
-      return {Row("slit_a_direction", Eigen::Vector3d::UnitZ()),
-              Row("infinite_slit_normal", Eigen::Vector3d(0.0, std::cos(th), std::sin(th))),
-              Scalar("pushbroom_theta_rad", th)};
+      return {ListParameter("slit_a_direction", Eigen::Vector3d::UnitZ()),
+              ListParameter("infinite_slit_normal", Eigen::Vector3d(0.0, std::cos(th), std::sin(th))),
+              ScalarParameter("pushbroom_theta_rad", th)};
     }
     case CameraClass::kAxialFinite:
-      return {Row("axis_direction", Eigen::Vector3d::UnitZ()), Scalar("axis_half_length", camera_.axis_half_length)};
+      return {ListParameter("axis_direction", Eigen::Vector3d::UnitZ()),
+              ScalarParameter("axis_half_length", camera_.axis_half_length)};
     case CameraClass::kNonCentral:
       if (!camera_.rig_centres.empty()) {
         Eigen::MatrixXd centres(static_cast<int>(camera_.rig_centres.size()), 3);
         for (int i = 0; i < centres.rows(); ++i) centres.row(i) = camera_.rig_centres[i].transpose();
         return {{"centres", centres, Shape::kRows}};
       }
-      return {Scalar("origin_ball_radius", camera_.rig_radius)};
+      return {ScalarParameter("origin_ball_radius", camera_.rig_radius)};
     case CameraClass::kCentralFinite:
     case CameraClass::kCentralInfinite:
       break;

@@ -45,6 +45,14 @@ struct CameraParameter {
   Shape shape = Shape::kScalar;
 };
 
+// A named scalar, and a named list (a 1 x n row).
+inline CameraParameter ScalarParameter(const std::string& name, double v) {
+  return {name, Eigen::MatrixXd::Constant(1, 1, v), CameraParameter::Shape::kScalar};
+}
+inline CameraParameter ListParameter(const std::string& name, const Eigen::VectorXd& v) {
+  return {name, Eigen::MatrixXd(v.transpose()), CameraParameter::Shape::kList};
+}
+
 class WorldCamera {
  public:
   virtual ~WorldCamera() = default;

@@ -147,8 +147,8 @@ Status FinishTwoView(const RelativePoseOptions& options, const std::vector<Ray>&
   for (RelativePoseCandidate& c : candidates) {
     c.cam2_from_cam1 = LocalPoseFromCanonical(c.cam2_from_cam1, f1, f2);
     // Coincident axes: the unobservable shift along the axis is chosen by cheirality (pose/axis_shift.h).
-    AxisShiftChoice choice;
     if ((c.unobservable & kTranslationAlongAxis) != 0) {
+      AxisShiftChoice choice;
       const Eigen::Vector3d axis = f2.canonical_from_local.rotation.transpose() * Eigen::Vector3d::UnitZ();
       if (ChooseShiftAlongAxis(c.cam2_from_cam1, axis, rays1, rays2, nullptr, &choice)) {
         c.cam2_from_cam1.translation += choice.shift * axis;
