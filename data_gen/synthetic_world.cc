@@ -141,6 +141,7 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
   const std::optional<Eigen::Vector4d> ray_plane = camera->RayPlane();
   const Eigen::Vector3d ray_plane_n = ray_plane ? Eigen::Vector3d(ray_plane->head<3>()) : Eigen::Vector3d::UnitY();
   const double ray_plane_offset = ray_plane ? (*ray_plane)(3) : 0.0;
+  const Eigen::Vector3d ray_plane_u = ray_plane_n.unitOrthogonal(), ray_plane_v = ray_plane_n.cross(ray_plane_u);
   const Rigid3d pose = DrawMotion(options, ray_plane_n, &motion_rng);
   // One draw per statement (the order inside one expression is unspecified; the translation first is the
   // order the data were first generated in).
@@ -201,7 +202,8 @@ Status GenerateWorld(const WorldOptions& options_in, SyntheticWorld* world) {
   }
   auto draw_point = [&](Random* rng) -> Eigen::Vector3d {
     if (ray_plane && on_whole_plane) {
-      const Eigen::Vector3d u = ray_plane_n.unitOrthogonal(), v = ray_plane_n.cross(u);
+      const Eigen::Vector3d& u = ray_plane_u;
+      const Eigen::Vector3d& v = ray_plane_v;
       const double phi = rng->Uniform(0.0, 2.0 * M_PI);
       const double r = rng->Uniform(options.min_depth, options.max_depth);
       return ray_plane_offset * ray_plane_n + r * (std::cos(phi) * u + std::sin(phi) * v);

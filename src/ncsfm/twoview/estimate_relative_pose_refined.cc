@@ -157,10 +157,7 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
       have = true;
     }
   }
-  if (!have) {
-    report->robust = std::move(first);
-    return report->status();
-  }
+  if (!have) report->robust = std::move(first);
   return report->status();
 }
 
