@@ -205,6 +205,84 @@ TEST_P(CostFunctionsOnScenes, JacobiansMatchFiniteDifferences) {
   }
 }
 
+// The analytic halves the refinement uses (GoldStandardView1AngularError, GoldStandardView2AngularError) against
+// automatic differentiation of the whole functor (GoldStandardAngularError::Create), in the AMBIENT coordinates
+// both report: residuals and every Jacobian entry agree to rounding (both differentiate the same formulas). At the
+// truth (series branch of AngleVector where a residual is ~0), at perturbed poses and points, at points at
+// infinity, (nearly) behind ray 1 (angles near pi), and with a non-unit quaternion (Ceres evaluates unit ones
+// only, but the formulas must agree everywhere).
+TEST_P(CostFunctionsOnScenes, AnalyticGoldStandardHalvesMatchAutoDiff) {
+  constexpr double kAgreementTol = 1e-11;  // relative to max(1, |J|_max)
+  SyntheticSceneOptions options;
+  options.camera_class = GetParam();
+  options.num_correspondences = 20;
+  options.noise_rad = 1e-3;
+  options.random_local_frames = true;
+  options.seed = 13;
+  const SyntheticScene scene = MakeSyntheticScene(options);
+  Random rng(8);
+  int evaluated = 0;
+  auto relative_difference = [](const auto& a, const auto& b) {
+    return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+  };
+  for (size_t i = 0; i < scene.rays1.size(); ++i) {
+    for (int variant = 0; variant < 5; ++variant) {
+      const Rigid3d pose_value = variant == 0 ? scene.cam2_from_cam1
+                                              : testing_refine::PerturbPose(scene.cam2_from_cam1, 0.1, 0.2, &rng);
+      std::vector<double> pose = PoseBlock(pose_value);
+      if (variant == 4) {
+        for (int j = 0; j < 4; ++j) pose[j] *= 1.3;
+      }
+      Eigen::Vector4d h = Homogeneous(scene.points1[i], kPointScale);
+      if (variant == 1) h = Homogeneous(scene.points1[i] + rng.NormalVector3(0.3), kPointScale);
+      if (variant == 2) h << rng.UnitVector3(), 0.0;  // at infinity
+      if (variant == 3) {
+        h = Homogeneous(scene.rays1[i].origin - 3.0 * scene.rays1[i].direction.normalized() + rng.NormalVector3(0.01),
+                        kPointScale);  // (nearly) behind ray 1
+      }
+      std::unique_ptr<ceres::CostFunction> autodiff(
+          GoldStandardAngularError::Create(scene.rays1[i], scene.rays2[i], kPointScale));
+      const GoldStandardView1AngularError view1(scene.rays1[i], kPointScale);
+      const GoldStandardView2AngularError view2(scene.rays2[i], kPointScale);
+      const double* params[2] = {pose.data(), h.data()};
+      Eigen::Matrix<double, 4, kPoseBlockSize, Eigen::RowMajor> jp_ref;
+      Eigen::Matrix<double, 4, 4, Eigen::RowMajor> jh_ref;
+      double* jac_ref[2] = {jp_ref.data(), jh_ref.data()};
+      Eigen::Vector4d r_ref;
+      const bool ok_ref = autodiff->Evaluate(params, r_ref.data(), jac_ref);
+      Eigen::Matrix<double, 2, 4, Eigen::RowMajor> jh1, jh2;
+      Eigen::Matrix<double, 2, kPoseBlockSize, Eigen::RowMajor> jp2;
+      double* jac1[1] = {jh1.data()};
+      double* jac2[2] = {jp2.data(), jh2.data()};
+      Eigen::Vector4d r;
+      const double* params1[1] = {h.data()};
+      const bool ok1 = view1.Evaluate(params1, r.data(), jac1);
+      const bool ok2 = view2.Evaluate(params, r.data() + 2, jac2);
+      ASSERT_EQ(ok1 && ok2, ok_ref) << "correspondence " << i << " variant " << variant;
+      if (!ok_ref) continue;
+      ++evaluated;
+      EXPECT_LT((r - r_ref).cwiseAbs().maxCoeff(), 1e-14) << "correspondence " << i << " variant " << variant;
+      EXPECT_LT(relative_difference(jh1, jh_ref.topRows<2>()), kAgreementTol)
+          << "view-1 point Jacobian, correspondence " << i << " variant " << variant;
+      EXPECT_LT(relative_difference(jp2, jp_ref.bottomRows<2>()), kAgreementTol)
+          << "view-2 pose Jacobian, correspondence " << i << " variant " << variant;
+      EXPECT_LT(relative_difference(jh2, jh_ref.bottomRows<2>()), kAgreementTol)
+          << "view-2 point Jacobian, correspondence " << i << " variant " << variant;
+      EXPECT_EQ(jp_ref.topRows<2>().cwiseAbs().maxCoeff(), 0.0);  // view 1 does not see the pose
+      // One Jacobian requested at a time (Ceres does that for constant blocks).
+      double* only_point[2] = {nullptr, jh2.data()};
+      jh2.setConstant(7.0);
+      ASSERT_TRUE(view2.Evaluate(params, r.data() + 2, only_point));
+      EXPECT_LT(relative_difference(jh2, jh_ref.bottomRows<2>()), kAgreementTol);
+      double* only_pose[2] = {jp2.data(), nullptr};
+      jp2.setConstant(7.0);
+      ASSERT_TRUE(view2.Evaluate(params, r.data() + 2, only_pose));
+      EXPECT_LT(relative_difference(jp2, jp_ref.bottomRows<2>()), kAgreementTol);
+    }
+  }
+  EXPECT_GE(evaluated, 95);  // of 100: only exactly antipodal directions are not evaluable
+}
+
 INSTANTIATE_TEST_SUITE_P(AllClasses, CostFunctionsOnScenes, ::testing::ValuesIn(kAllCameraClasses),
                          [](const ::testing::TestParamInfo<CameraClass>& info) {
                            std::string name = CameraClassName(info.param);

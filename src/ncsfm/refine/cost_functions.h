@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <ceres/cost_function.h>
+#include <ceres/sized_cost_function.h>
 
 #include "ncsfm/geometry/plucker_line.h"
 
@@ -108,11 +109,41 @@ class GoldStandardAngularError {
   }
 
   // AutoDiffCostFunction<GoldStandardAngularError, 4, kPoseBlockSize, 4>. The caller owns the result.
-  // point_scale > 0.
+  // point_scale > 0. (The refinement uses the analytic halves below; this is their reference.)
   static ceres::CostFunction* Create(const Ray& ray1, const Ray& ray2, double point_scale);
 
  private:
   internal::ObservedRay ray1_;
+  internal::ObservedRay ray2_;
+  double inv_scale_;
+};
+
+// The two halves of GoldStandardAngularError as separate cost functions with hand-written Jacobians: residuals
+// 0-1 (view 1; the point block only) and residuals 2-3 (view 2; pose and point), each the same values as the
+// functor's. The Jacobians are with respect to the ambient parameters, as Ceres expects (the 7 pose numbers, the
+// 4 homogeneous point coordinates), and are the derivatives of exactly the formulas the functor evaluates
+// (RotateByPoseQuaternion, both branches of AngleVector), so they agree with automatic differentiation to
+// rounding (tests/refine/cost_functions_test.cc).
+// Why halves: a block of 2 residuals on a point of tangent size 3 and a 6-DOF pose is one of the shapes Ceres'
+// Schur eliminator has compiled specializations for (<2, 3, 6>); a 4-residual block is not (it ran the
+// dynamic-size eliminator, which took about half of the instructions of a gold-standard solve). A robust loss
+// then applies to each view's squared angle separately.
+class GoldStandardView1AngularError : public ceres::SizedCostFunction<2, 4> {
+ public:
+  GoldStandardView1AngularError(const Ray& ray1, double point_scale) : ray1_(ray1), inv_scale_(1.0 / point_scale) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  internal::ObservedRay ray1_;
+  double inv_scale_;
+};
+
+class GoldStandardView2AngularError : public ceres::SizedCostFunction<2, kPoseBlockSize, 4> {
+ public:
+  GoldStandardView2AngularError(const Ray& ray2, double point_scale) : ray2_(ray2), inv_scale_(1.0 / point_scale) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
   internal::ObservedRay ray2_;
   double inv_scale_;
 };

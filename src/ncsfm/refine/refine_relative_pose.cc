@@ -283,7 +283,10 @@ ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, do
 struct RefinementProblem {
   ceres::Problem problem;
   std::vector<int> active;
-  std::vector<ceres::ResidualBlockId> residual_blocks;  // residual_blocks[k] is correspondence active[k]
+  // Sampson: residual_blocks[k] is correspondence active[k]. Gold standard: residual_blocks[2k] and [2k + 1] are
+  // the view-1 and view-2 halves of correspondence active[k] (cost_functions.h), so the rows of an evaluated
+  // Jacobian are those of GoldStandardAngularError, 4 per correspondence.
+  std::vector<ceres::ResidualBlockId> residual_blocks;
   std::vector<double*> point_blocks;                    // empty for kSampson
 };
 
@@ -295,13 +298,17 @@ void BuildProblem(const RefineOptions& options, CameraClass camera_class, const 
   p->active = active;
   p->problem.AddParameterBlock(pose, kPoseBlockSize, CreatePoseManifold(camera_class, frames.d1, frames.d2).release());
   ceres::LossFunction* loss = MakeLoss(options);  // shared by all blocks; the problem deletes it once
-  p->residual_blocks.reserve(active.size());
+  // One manifold for all points (Problem::SetManifold allows sharing; the problem deletes it once).
+  ceres::Manifold* point_manifold = gold && !active.empty() ? new ceres::SphereManifold<4> : nullptr;
+  p->residual_blocks.reserve((gold ? 2 : 1) * active.size());
   for (int i : active) {
     if (gold) {
       double* h = (*points)[i].data();
+      p->residual_blocks.push_back(
+          p->problem.AddResidualBlock(new GoldStandardView1AngularError(frames.rays1[i], point_scale), loss, h));
       p->residual_blocks.push_back(p->problem.AddResidualBlock(
-          GoldStandardAngularError::Create(frames.rays1[i], frames.rays2[i], point_scale), loss, pose, h));
-      p->problem.SetManifold(h, new ceres::SphereManifold<4>);
+          new GoldStandardView2AngularError(frames.rays2[i], point_scale), loss, pose, h));
+      p->problem.SetManifold(h, point_manifold);
       p->point_blocks.push_back(h);
     } else {
       p->residual_blocks.push_back(
@@ -324,10 +331,10 @@ bool EvaluateFullPoseJacobian(const RefineOptions& options, double* pose, Refine
   for (double* h : p->point_blocks) eval.parameter_blocks.push_back(h);
   eval.apply_loss_function = true;
   eval.num_threads = options.num_threads;
-  const bool gold = !p->point_blocks.empty();
-  const int n = static_cast<int>(p->residual_blocks.size());
+  const int num_points = static_cast<int>(p->point_blocks.size());
+  const bool gold = num_points > 0;
   return p->problem.Evaluate(eval, nullptr, residuals, nullptr, jacobian) &&
-         SchurComplementPoseInformation(*jacobian, 6, gold ? 4 : 1, gold ? n : 0, information);
+         SchurComplementPoseInformation(*jacobian, 6, gold ? 4 : 1, num_points, information);
 }
 
 // The noise level of RefineOptions::noise_sigma_rad: given, or sqrt(2 cost / (N - k)); 0 if neither.

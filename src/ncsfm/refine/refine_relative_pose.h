@@ -22,9 +22,11 @@ namespace ncsfm {
 // Error model: each observed ray is its origin o plus a direction d perturbed by isotropic noise of sigma rad
 // per tangent axis; angles are measured from the ray's ORIGIN (where light reaches the camera).
 //   kGoldStandard: pose plus one scene point X_i per correspondence (homogeneous, so that points may go to
-//     infinity; initialised by midpoint triangulation with the initial pose), minimising sum_i rho(|r_i|^2),
-//     r_i = the 4 angle-vector residuals of GoldStandardAngularError (cost_functions.h): maximum likelihood
-//     under the model above. The point blocks are eliminated by the Schur complement: an iteration costs O(N).
+//     infinity; initialised by midpoint triangulation with the initial pose), minimising
+//     sum_i [rho(theta_i1^2) + rho(theta_i2^2)], (theta_i1, theta_i2) = the angle-vector pairs of
+//     GoldStandardAngularError (cost_functions.h), one residual block per view with analytic Jacobians: maximum
+//     likelihood under the model above (rho(s) = s). The point blocks are eliminated by the Schur complement (the
+//     blocks have a shape Ceres' eliminator is specialised for): an iteration costs O(N).
 //   kSampson: pose only, r_i = SampsonAngularError, the first-order approximation of the same angular
 //     distance. Faster (no points) and as accurate to first order in sigma.
 // Pose manifold per class (manifolds.h, MATH.md §5): all 6 pose DOF for axial, x-slit and non-central
@@ -39,8 +41,9 @@ enum class RobustLossType { kNone, kHuber, kCauchy };
 
 struct RefineOptions {
   RefineMode mode = RefineMode::kGoldStandard;
-  // Robust loss on each correspondence's squared angular error s = |r_i|^2 (so on sqrt(theta1^2 + theta2^2)
-  // in gold-standard mode, on |Sampson residual| in Sampson mode), with scale a = loss_scale_rad:
+  // Robust loss on the squared angular errors s: in gold-standard mode on each view's s = |theta_v|^2 (the angle
+  // at the ray origin between the observed ray of view v and the direction to the point), in Sampson mode on
+  // s = the squared Sampson residual of the correspondence; with scale a = loss_scale_rad:
   //   Huber: rho(s) = s for s <= a^2, 2 a sqrt(s) - a^2 beyond;  Cauchy: rho(s) = a^2 log(1 + s / a^2).
   RobustLossType loss = RobustLossType::kNone;
   double loss_scale_rad = 0.005;
@@ -51,10 +54,10 @@ struct RefineOptions {
   double parameter_tolerance = 1e-12;
   int num_threads = 1;
   // Gold standard only: the linear solver of each step. The Schur solvers (SPARSE_SCHUR, DENSE_SCHUR,
-  // ITERATIVE_SCHUR with the Schur-Jacobi preconditioner) eliminate the points, so a step costs O(N). Measured
-  // (thread CPU time, non-central, 1 px, N = 100 / 1000): 1.54 / 17.6 ms for SPARSE_SCHUR, 1.50 / 17.7 ms for
-  // DENSE_SCHUR, 1.53 / 18.1 ms for ITERATIVE_SCHUR: the reduced system is at most 6 x 6 and the time goes into
-  // evaluating the residuals. The default is SPARSE_SCHUR when Ceres has a sparse library: on data with
+  // ITERATIVE_SCHUR with the Schur-Jacobi preconditioner) eliminate the points, so a step costs O(N); the
+  // reduced system is at most 6 x 6, and the three took the same time within 3% (thread CPU time, non-central,
+  // 1 px, N = 100 / 1000, measured with the earlier single 4-residual block per correspondence, when the
+  // elimination itself was not specialised). The default is SPARSE_SCHUR when Ceres has a sparse library: on data with
   // outliers DENSE_SCHUR's dense Cholesky of the reduced system repeatedly failed (logged warnings, rejected
   // steps) where SPARSE_SCHUR did not; DENSE_SCHUR otherwise. Sampson mode always uses DENSE_QR (N x k).
   ceres::LinearSolverType linear_solver_type = DefaultGoldStandardLinearSolver();
@@ -90,8 +93,8 @@ struct RefineResult {
   // The fitted rays point from each origin o towards x - w o (view 1), i.e. towards X when w > 0. A rejected
   // correspondence (see `rejected`) gets the midpoint of its two rays under the refined pose.
   std::vector<Eigen::Vector4d> points1;
-  // Ceres' cost 0.5 sum_i rho(|r_i|^2), radians^2, before the first and after the last solve (without the
-  // rejected correspondences).
+  // Ceres' cost 0.5 sum rho(s) over the residual blocks (above), radians^2, before the first and after the last
+  // solve (without the rejected correspondences).
   double initial_cost = 0.0;
   double final_cost = 0.0;
   // Per correspondence i, e_i in radians: gold standard sqrt(theta1^2 + theta2^2) with theta_v the angle at
