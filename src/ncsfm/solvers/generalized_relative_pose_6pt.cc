@@ -49,6 +49,30 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
+// LDL^T of a symmetric 3 x 3 matrix without pivoting, written out: Eigen's LLT / LDLT of a Matrix3d run
+// generic loops (together 14% of a pushbroom RANSAC run under callgrind). Compute returns false unless
+// every pivot d_k (the squared diagonal of the Cholesky factor) exceeds min_pivot.
+struct Ldlt3 {
+  double d0, d1, d2, l10, l20, l21;
+  bool Compute(const Eigen::Matrix3d& a, double min_pivot) {
+    d0 = a(0, 0);
+    if (!(d0 > min_pivot)) return false;
+    l10 = a(1, 0) / d0;
+    l20 = a(2, 0) / d0;
+    d1 = a(1, 1) - l10 * a(1, 0);
+    if (!(d1 > min_pivot)) return false;
+    const double e21 = a(2, 1) - l20 * a(1, 0);
+    l21 = e21 / d1;
+    d2 = a(2, 2) - l20 * a(2, 0) - l21 * e21;
+    return d2 > min_pivot;
+  }
+  Eigen::Vector3d Solve(const Eigen::Vector3d& b) const {
+    const double y0 = b(0), y1 = b(1) - l10 * y0, y2 = b(2) - l20 * y0 - l21 * y1;
+    const double x2 = y2 / d2, x1 = y1 / d1 - l21 * x2, x0 = y0 / d0 - l10 * x1 - l20 * x2;
+    return Eigen::Vector3d(x0, x1, x2);
+  }
+};
+
 // The correspondences as 3 x N column blocks (N fixed at compile time for the minimal case: no heap
 // allocation in the descent loop).
 template <int Rows>
@@ -96,11 +120,8 @@ void Project(const Columns<Rows>& d, const Eigen::Matrix3d& R, Projected<Rows>* 
   // Cholesky without pivoting as the rank check (A^T A is symmetric positive semi-definite): t(R) does not
   // exist if a pivot is not clearly positive. Then the closed-form 3 x 3 inverse (Eigen's solve with a
   // matrix right-hand side goes through its generic blocked triangular solver, ~10% of a RANSAC run).
-  const Eigen::LLT<Eigen::Matrix3d> llt(AtA);
-  if (llt.info() != Eigen::Success ||
-      !(llt.matrixLLT().diagonal().array().square().minCoeff() > 1e-14 * std::max(1.0, AtA.trace()))) {
-    return;
-  }
+  Ldlt3 ldlt;
+  if (!ldlt.Compute(AtA, 1e-14 * std::max(1.0, AtA.trace()))) return;
   p->AtA_inv = AtA.inverse();
   p->t = -(p->AtA_inv * (p->A.transpose() * c));
   p->rho = p->A * p->t + c;
@@ -155,7 +176,9 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
     while (mu <= kMaxDamping) {
       Eigen::Matrix3d damped = H;
       damped.diagonal() += mu * (H.diagonal().array() + 1e-12 * H.trace()).matrix();
-      step = damped.ldlt().solve(-g);
+      // damped is positive definite unless H = 0 (then no pivot is positive and Eigen's LDLT decides).
+      Ldlt3 ldlt;
+      step = ldlt.Compute(damped, 0.0) ? ldlt.Solve(-g) : Eigen::Vector3d(damped.ldlt().solve(-g));
       const Eigen::Matrix3d R_new = ExpSO3(step) * out.R;
       Project(d, R_new, &q);
       if (q.ok && q.cost < p.cost) {
@@ -219,6 +242,12 @@ bool Polish(const Columns<Rows>& d, Rigid3d* pose) {
   return pose->rotation.allFinite() && pose->translation.allFinite();
 }
 
+// The isolation test: s_min / s_max of the column-equilibrated Jacobian > kIsolatedRootTol. A 6 x 6 Jacobi
+// SVD per returned root was 21% of a pushbroom RANSAC run (callgrind), so the ratio q = |r_66| / |r_11| of a
+// column-pivoted QR decides first. With pivoting, s_min <= |r_66|, s_max >= |r_11| (so the ratio <= q), and
+// s_max <= sqrt(6) |r_11|, s_min >= 3 |r_66| / sqrt(4^6 + 6 * 6 - 1) (Higham, Accuracy and Stability of
+// Numerical Algorithms, 2002, Thm. 19.13 / Faddeev, Kublanovskaya, Faddeeva 1968), so the ratio >= q / 52.5.
+// Only a q within that factor of the tolerance needs the SVD.
 template <int Rows>
 bool IsIsolated(const Columns<Rows>& d, const Rigid3d& pose) {
   Eigen::Matrix<double, Rows, 1> r;
@@ -229,6 +258,11 @@ bool IsIsolated(const Columns<Rows>& d, const Rigid3d& pose) {
     if (!(n > 0.0)) return false;
     J.col(k) /= n;
   }
+  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Rows, 6>> qr(J);
+  const double r_first = std::abs(qr.matrixQR()(0, 0)), r_last = std::abs(qr.matrixQR()(5, 5));
+  if (!(r_last > kIsolatedRootTol * r_first)) return false;
+  constexpr double kQrBoundFactor = 52.5;  // >= sqrt(6) * sqrt(4^6 + 35) / 3 = 52.48
+  if (r_last > kQrBoundFactor * kIsolatedRootTol * r_first) return true;
   const Eigen::JacobiSVD<Eigen::Matrix<double, Rows, 6>> svd(J);
   const Eigen::Matrix<double, 6, 1> s = svd.singularValues();
   return s(5) > kIsolatedRootTol * s(0);

@@ -40,7 +40,11 @@ namespace ncsfm {
 // start alone (num_start_sets = 0, max_iterations = 15), which reaches the true root in ~38% of rigs.
 // (Those times predate the fixed-size polish, the cached start sets and the Jacobian-on-acceptance of
 // 2026-12; under valgrind --tool=callgrind the same benchmarks then took 29% (defaults) and 32% (RANSAC
-// start) less CPU, with unchanged roots: the found fractions above are the same to the problem.)
+// start) less CPU, with unchanged roots: the found fractions above are the same to the problem. Then the
+// written-out 3 x 3 LDL^T and the QR-first isolation test of 2026-12-20 took the instruction count of
+// bench/minimal_solvers_benchmark.cc's BM_Ransac50 (whole LoMsac::Estimate, callgrind) on axial-finite,
+// axial-infinite, x-slit, x-slit-finite-infinite and non-central down by 30, 31, 29, 32 and 30%, with
+// the same samples drawn and the same successes.)
 //
 // N = 6: the solutions are the isolated roots (max |row residual| <= root_tolerance); a root where the
 // 6 x 6 Jacobian is singular (a curve of solutions, e.g. rays all through one point) is not returned.
