@@ -272,6 +272,31 @@ TEST(GeneralizedRelativePose6pt, RejectsBadInput) {
   GeneralizedRelativePose6ptOptions invalid;
   invalid.num_start_sets = -1;
   EXPECT_EQ(GeneralizedRelativePose6pt(invalid, l1, l2, &solutions).code(), StatusCode::kInvalidArgument);
+  GeneralizedRelativePose6ptOptions no_start;  // neither the direction-aligning start nor a fixed set
+  no_start.direction_aligning_start = false;
+  no_start.num_start_sets = 0;
+  EXPECT_EQ(GeneralizedRelativePose6pt(no_start, l1, l2, &solutions).code(), StatusCode::kInvalidArgument);
+}
+
+// The fixed start set alone (as RANSAC uses it for the classes whose ray directions lie in planes, where
+// the direction-aligning start is degenerate) still reaches the true pose of noiseless problems.
+TEST(GeneralizedRelativePose6pt, FixedStartsAloneFindTheTruePose) {
+  GeneralizedRelativePose6ptOptions options;
+  options.direction_aligning_start = false;
+  constexpr int kTrials = 100;
+  for (Family family : {Family::kPushbroom, Family::kAxialInfinite}) {
+    int found = 0;
+    for (int trial = 0; trial < kTrials; ++trial) {
+      const SyntheticScene scene = MakeProblem(family, 6, 0.0, 1000 + trial);
+      std::vector<Rigid3d> solutions;
+      GeneralizedRelativePose6pt(options, scene.Lines1(), scene.Lines2(), &solutions);
+      const PoseError err = ClosestError(solutions, scene.cam2_from_cam1);
+      found += err.rotation < kFoundRotationTol && err.translation < kFoundTranslationTol;
+    }
+    std::cout << "[6pt] " << FamilyName(family) << " without the direction-aligning start: true pose found in "
+              << found << "/" << kTrials << "\n";
+    EXPECT_GE(found, kMinFoundFraction * kTrials) << FamilyName(family);
+  }
 }
 
 // OpenGV on the same data: one "camera" per ray (offset = ray origin, identity rotation).

@@ -42,8 +42,10 @@ GeneralizedRelativePose6ptOptions SixPointOptions(CameraClass camera_class, bool
   six.max_iterations = 15;
   if (camera_class == CameraClass::kAxialInfinite || camera_class == CameraClass::kXSlitFiniteInfinite) {
     // Their directions are confined to planes, so the direction-aligning rotation keeps those planes
-    // fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and never converges:
-    // screen the fixed set instead.
+    // fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and never converges (its
+    // descent reached the truth in 0 of 1,600 clean samples; it was 1/3 and 1/5 of the descents here):
+    // screen the fixed set instead, without it.
+    six.direction_aligning_start = false;
     six.num_start_sets = 1;
     six.max_descents = camera_class == CameraClass::kAxialInfinite ? 2 : 4;
   } else {

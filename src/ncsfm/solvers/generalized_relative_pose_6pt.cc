@@ -313,17 +313,18 @@ void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
                      std::vector<Found>* found, int* non_isolated) {
   const int n = d.size();
   std::vector<Eigen::Matrix3d> chosen = starts;
-  if (options.max_descents > 0 && options.max_descents < static_cast<int>(starts.size())) {
+  // The first start (the direction-aligning rotation, if there is one) is always kept.
+  const size_t num_kept = options.direction_aligning_start ? 1 : 0;
+  if (options.max_descents > 0 && static_cast<size_t>(options.max_descents) + num_kept < starts.size()) {
     // Descend only from the starts with the lowest projected cost.
-    // The first start (the direction-aligning rotation) is always kept.
     std::vector<std::pair<double, int>> order;
     Projected<Rows> p;
-    for (size_t k = 1; k < starts.size(); ++k) {
+    for (size_t k = num_kept; k < starts.size(); ++k) {
       Project(columns, starts[k], &p);
       order.emplace_back(p.ok ? p.cost : std::numeric_limits<double>::infinity(), static_cast<int>(k));
     }
     std::stable_sort(order.begin(), order.end());
-    chosen.assign(1, starts[0]);
+    chosen.assign(starts.begin(), starts.begin() + num_kept);
     for (int k = 0; k < options.max_descents && k < static_cast<int>(order.size()); ++k) {
       chosen.push_back(starts[order[k].second]);
     }
@@ -367,6 +368,9 @@ bool GeneralizedRelativePose6ptOptions::IsValid(std::string* error) const {
     return false;
   };
   if (num_start_sets < 0) return fail("num_start_sets must be >= 0");
+  if (!direction_aligning_start && num_start_sets == 0) {
+    return fail("num_start_sets must be >= 1 without the direction-aligning start");
+  }
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_descents < 0) return fail("max_descents must be >= 0");
   if (!(root_tolerance > 0.0) || !std::isfinite(root_tolerance)) return fail("root_tolerance must be > 0 and finite");
@@ -414,7 +418,7 @@ Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& optio
     return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
   }
   std::vector<Eigen::Matrix3d> starts;
-  if (lines1.size() == lines2.size()) {
+  if (options.direction_aligning_start && lines1.size() == lines2.size()) {
     // First start: the rotation that best aligns the ray directions (exact for distant points).
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     for (size_t i = 0; i < lines1.size(); ++i) {

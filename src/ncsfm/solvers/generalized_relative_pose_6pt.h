@@ -63,9 +63,14 @@ struct GeneralizedRelativePose6ptOptions {
   // Starts: the rotation aligning the ray directions (Procrustes; exact for distant points), then
   // num_start_sets x 24 fixed rotations (0: the direction-aligning start alone, for RANSAC).
   int num_start_sets = 4;
+  // false: no direction-aligning start. For axial-infinite and x-slit-finite-infinite cameras, whose
+  // directions lie in planes, that rotation keeps the planes fixed and its descent reached the true pose
+  // (rotation < 10 deg) in 0 of 1,600 clean RANSAC samples each (N = 100, 50% outliers, 1 px, the
+  // problems of BM_Ransac50), against 4-11% for each of the best-screened fixed starts.
+  bool direction_aligning_start = true;
   int max_iterations = 40;        // Levenberg-Marquardt iterations per start
-  // If > 0: descend from the first start (the direction-aligning rotation) and from this many of the
-  // others, those with the lowest initial projected cost |rho(R)|^2 (one evaluation per start).
+  // If > 0: descend from the first start (the direction-aligning rotation, if used) and from this many of
+  // the others, those with the lowest initial projected cost |rho(R)|^2 (one evaluation per start).
   // 0: from every start.
   int max_descents = 0;
   double root_tolerance = 1e-8;   // max |row residual| / (1 + |t|) of an accepted minimal-case root
@@ -80,7 +85,8 @@ Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& optio
 namespace internal {
 // The deterministic start rotations: 24 per set (set 0 is the octahedral group itself).
 std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets);
-// The solver from the given start rotations (cam2_from_cam1 rotations) instead of the fixed set.
+// The solver from the given start rotations (cam2_from_cam1 rotations) instead of the fixed set; with
+// options.direction_aligning_start, starts[0] is taken to be that start (kept by max_descents).
 Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
                                             const std::vector<PluckerLine>& lines1,
                                             const std::vector<PluckerLine>& lines2,
