@@ -35,6 +35,10 @@ constexpr double kInitialDamping = 1e-4;
 constexpr double kMaxDamping = 1e8;
 constexpr double kConvergedStep = 1e-13;
 constexpr int kPolishIterations = 4;
+// Newton converges quadratically: after an accepted polish step this small (relative to 1 + |t|) the next
+// one would be below round-off, so the polish stops (it ran all kPolishIterations on roots that LM had
+// already converged: 16% of a pushbroom RANSAC run under callgrind).
+constexpr double kPolishConvergedStep = 1e-10;
 // Start sets precomputed once (GeneralizedRelativePose6ptStarts is deterministic and prefix-stable).
 constexpr int kCachedStartSets = 32;
 
@@ -224,20 +228,24 @@ void FullSystem(const Columns<Rows>& d, const Rigid3d& pose, Eigen::Matrix<doubl
   }
 }
 
-// Gauss-Newton on (w, t) (Newton for N = 6). Returns false if it produced non-finite values.
+// Gauss-Newton on (w, t) (Newton for N = 6). Returns false if it produced non-finite values; *r and *J
+// are the full system at the returned pose.
 template <int Rows>
-bool Polish(const Columns<Rows>& d, Rigid3d* pose) {
-  Eigen::Matrix<double, Rows, 1> r, r_next;
-  Eigen::Matrix<double, Rows, 6> J, J_next;
+bool Polish(const Columns<Rows>& d, Rigid3d* pose, Eigen::Matrix<double, Rows, 1>* r,
+            Eigen::Matrix<double, Rows, 6>* J) {
+  Eigen::Matrix<double, Rows, 1> r_next;
+  Eigen::Matrix<double, Rows, 6> J_next;
+  FullSystem(d, *pose, r, J);
   for (int it = 0; it < kPolishIterations; ++it) {
-    FullSystem(d, *pose, &r, &J);
-    const Eigen::Matrix<double, 6, 1> step = J.colPivHouseholderQr().solve(-r);
+    const Eigen::Matrix<double, 6, 1> step = J->colPivHouseholderQr().solve(-*r);
     if (!step.allFinite()) return false;
     Rigid3d next(ExpSO3(step.head<3>()) * pose->rotation, pose->translation + step.tail<3>());
     FullSystem(d, next, &r_next, &J_next);
-    if (!(r_next.squaredNorm() <= r.squaredNorm())) break;
+    if (!(r_next.squaredNorm() <= r->squaredNorm())) break;
     *pose = next;
-    if (step.norm() < 1e-15 * (1.0 + pose->translation.norm())) break;
+    std::swap(*r, r_next);
+    std::swap(*J, J_next);
+    if (step.norm() < kPolishConvergedStep * (1.0 + pose->translation.norm())) break;
   }
   return pose->rotation.allFinite() && pose->translation.allFinite();
 }
@@ -248,11 +256,9 @@ bool Polish(const Columns<Rows>& d, Rigid3d* pose) {
 // s_max <= sqrt(6) |r_11|, s_min >= 3 |r_66| / sqrt(4^6 + 6 * 6 - 1) (Higham, Accuracy and Stability of
 // Numerical Algorithms, 2002, Thm. 19.13 / Faddeev, Kublanovskaya, Faddeeva 1968), so the ratio >= q / 52.5.
 // Only a q within that factor of the tolerance needs the SVD.
+// J: the full system's Jacobian at the root (FullSystem).
 template <int Rows>
-bool IsIsolated(const Columns<Rows>& d, const Rigid3d& pose) {
-  Eigen::Matrix<double, Rows, 1> r;
-  Eigen::Matrix<double, Rows, 6> J;
-  FullSystem(d, pose, &r, &J);
+bool IsIsolated(Eigen::Matrix<double, Rows, 6> J) {
   for (int k = 0; k < 6; ++k) {
     const double n = J.col(k).norm();
     if (!(n > 0.0)) return false;
@@ -335,10 +341,9 @@ void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
     if (descent.stopped_at_known_root || !descent.ok) continue;
     if (n > kMinimal && !descent.converged) continue;
     Rigid3d pose(descent.R, descent.t);
-    if (!Polish(columns, &pose)) continue;
     Eigen::Matrix<double, Rows, 1> r;
     Eigen::Matrix<double, Rows, 6> J;
-    FullSystem(columns, pose, &r, &J);
+    if (!Polish(columns, &pose, &r, &J)) continue;
     if (n == kMinimal && !(r.template lpNorm<Eigen::Infinity>() <= options.root_tolerance * (1.0 + pose.translation.norm()))) {
       continue;
     }
@@ -352,7 +357,7 @@ void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
     }
     if (duplicate) continue;
     known.push_back(pose);
-    if (!IsIsolated(columns, pose)) {
+    if (!IsIsolated(J)) {
       ++*non_isolated;
       continue;
     }

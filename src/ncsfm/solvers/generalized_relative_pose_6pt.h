@@ -44,7 +44,9 @@ namespace ncsfm {
 // written-out 3 x 3 LDL^T and the QR-first isolation test of 2026-12-20 took the instruction count of
 // bench/minimal_solvers_benchmark.cc's BM_Ransac50 (whole LoMsac::Estimate, callgrind) on axial-finite,
 // axial-infinite, x-slit, x-slit-finite-infinite and non-central down by 30, 31, 29, 32 and 30%, with
-// the same samples drawn and the same successes.)
+// the same samples drawn and the same successes; the polish that stops once its Newton step is below
+// 1e-10 (1 + |t|) and hands its Jacobian to the isolation test took another 4-5% off (axial-infinite,
+// x-slit-finite-infinite).)
 //
 // N = 6: the solutions are the isolated roots (max |row residual| <= root_tolerance); a root where the
 // 6 x 6 Jacobian is singular (a curve of solutions, e.g. rays all through one point) is not returned.
