@@ -50,6 +50,12 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 //   axial-finite 11 ms, axial-infinite 23 ms, x-slit 16 ms, x-slit-finite-infinite 42 ms,
 //   non-central 10 ms. With the linear 11- and 10-point samples axial-infinite took 8.6 s and
 //   x-slit-finite-infinite 54 s (2 of 5 succeeded) on similar problems.
+//   2026-12-20 (six-point linear algebra and polish, commits on branch speed; 16 problems per class, same
+//   samples and successes): callgrind instructions per problem -32% (axial-finite, x-slit, non-central),
+//   -35% (axial-infinite), -37% (x-slit-finite-infinite); CPU on a shared 2-core machine: 6.0, 12.2,
+//   9.9, 35.8 and 6.3 ms. Per sample axial-infinite and x-slit-finite-infinite still cost 1.9x and 3.4x
+//   axial-finite (callgrind), because they descend from 2 and 4 screened starts instead of 1; each
+//   screened descent reaches the truth in only 4-8% of clean samples, so fewer descents cost successes.
 // Known weakness: at the degenerate axial-infinite pose (R e1 = ±e1, MATH.md §5) the six-point
 // least squares for t is singular at the truth, and its hypotheses explain fewer of the inliers than
 // the linear 11-point ones (53-60 against 64-66 of ~70); the observable t1 is recovered by both.
