@@ -50,7 +50,7 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 //   axial-finite 11 ms, axial-infinite 23 ms, x-slit 16 ms, x-slit-finite-infinite 42 ms,
 //   non-central 10 ms. With the linear 11- and 10-point samples axial-infinite took 8.6 s and
 //   x-slit-finite-infinite 54 s (2 of 5 succeeded) on similar problems.
-//   2026-12-20 (six-point linear algebra and polish, commits on branch speed; 16 problems per class, same
+//   2026-12-20 (after the six-point linear-algebra and polish speed-ups; 16 problems per class, same
 //   samples and successes): callgrind instructions per problem -32% (axial-finite, x-slit, non-central),
 //   -35% (axial-infinite), -37% (x-slit-finite-infinite); CPU on a shared 2-core machine: 6.0, 12.2,
 //   9.9, 35.8 and 6.3 ms. Per sample axial-infinite and x-slit-finite-infinite still cost 1.9x and 3.4x
