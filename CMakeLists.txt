@@ -35,6 +35,10 @@ if(NCSFM_ENABLE_SANITIZERS)
                       ${NCSFM_SANITIZER_DEFINES})
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Extra compile options for the unit tests' own sources only (not the libraries they test), e.g. -O0 in the
+# sanitizer build (scripts/sanitize.sh): the test files are a third of the code and compile ~1.7x faster at
+# -O0 than at -O1 under ASan + UBSan, and they spend their time in the libraries, which keep -O1.
+set(NCSFM_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the unit-test sources (a ;-list)")
 # Fuzzers: every library is instrumented for coverage (fuzzer-no-link) and sanitized; only the fuzz
 # targets link libFuzzer's main (fuzz/CMakeLists.txt).
 set(NCSFM_FUZZING OFF)

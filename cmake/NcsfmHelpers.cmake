@@ -29,13 +29,14 @@ endfunction()
 
 # ncsfm_add_test(NAME <name> SRCS ... [LINK_LIBS ...])
 # Registers the ctest test "<module>/<name>", where <module> is the folder under tests/,
-# so that `ctest -R solvers/` runs one module's tests.
+# so that `ctest -R solvers/` runs one module's tests. The test's own sources get
+# NCSFM_TEST_COMPILE_OPTIONS (top-level CMakeLists.txt) after the build type's flags.
 function(ncsfm_add_test)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;LINK_LIBS" ${ARGN})
   get_filename_component(module ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   set(target test_${module}_${ARG_NAME})
   add_executable(${target} ${ARG_SRCS})
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_compile_options(${target} PRIVATE -Wall -Wextra ${NCSFM_TEST_COMPILE_OPTIONS})
   target_link_libraries(${target} PRIVATE ${ARG_LINK_LIBS} GTest::gmock GTest::gtest_main)
   add_test(NAME ${module}/${ARG_NAME} COMMAND ${target})
   set_tests_properties(${module}/${ARG_NAME} PROPERTIES TIMEOUT 300)
