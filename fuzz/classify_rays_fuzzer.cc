@@ -189,17 +189,20 @@ void FuzzClassifyRays(const uint8_t* data, std::size_t size) {
     if (append_raw_line) lines.emplace_back(raw_a, raw_b);
   }
   const int n = static_cast<int>(lines.size());
-  // Whether the rescaling was exact: s a power of two and every nonzero coordinate normal before and after,
-  // so s x has no rounding. The detector divides each line by its largest coordinate, so it then sees the
-  // same numbers, and the result must be the same bit for bit.
+  // Whether the rescaling was exact: s = 2^k and every nonzero coordinate x normal with s x normal and
+  // (s x) 2^-k == x, so s x had no rounding. (Normal before and after is not enough: s x can round UP to the
+  // smallest normal number from a subnormal exact value, e.g. x = -(1 - 2^-53), s = 2^-1022: a reproducer
+  // of 2026-12-20.) The detector divides each line by its largest coordinate, so it then sees the same
+  // numbers, and the result must be the same bit for bit.
   int exponent = 0;
   bool exact_rescale = plucker_entry && rescale_lines && scale > 0.0 && std::isfinite(scale) &&
                        std::frexp(scale, &exponent) == 0.5;
   for (std::size_t i = 0; exact_rescale && i < rays.size(); ++i) {
     const Vector6d original = rays[i].ToPlucker().coordinates();
     for (int k = 0; k < 6; ++k) {
-      exact_rescale = exact_rescale &&
-                      (original[k] == 0.0 || (std::isnormal(original[k]) && std::isnormal(scale * original[k])));
+      const double scaled = scale * original[k];
+      exact_rescale = exact_rescale && (original[k] == 0.0 || (std::isnormal(original[k]) && std::isnormal(scaled) &&
+                                                               std::ldexp(scaled, 1 - exponent) == original[k]));
     }
   }
   // Bitwise distinct lines: at most two are always degenerate (one line: a 5-D null space; two: 4-D), unless

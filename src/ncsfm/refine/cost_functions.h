@@ -13,7 +13,9 @@
 namespace ncsfm {
 
 // Cost functors of the two-view refinement (Ceres examples/simple_bundle_adjuster.cc style: templated
-// operator() plus a static Create that wraps the functor in an AutoDiffCostFunction).
+// operator() plus a static Create that wraps the functor in an AutoDiffCostFunction), and the analytic
+// cost functions the gold-standard refinement uses (GoldStandardView1/2AngularError, checked against the
+// AutoDiff functor).
 //
 // Pose parameter block, shared by every functor and manifold of this module (COLMAP's Rigid3 layout):
 //   pose[0..3] = the unit quaternion of R in Eigen's coefficient order (x, y, z, w),
