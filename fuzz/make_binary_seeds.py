@@ -166,6 +166,17 @@ def main():
     write(classify, "regress_subnormal_moment.bin",
           classify_seed(THROUGH_POINT, PLUCKER | RAW_LINE, 12, 15,
                         raw_line=((-192, -128, -320), (-3.413527e-317, 5.120291e-317, 0))))
+    # lines rescaled by 2^-1022 where a coordinate -(1 - 2^-53) times the scale rounds UP to the smallest
+    # normal number (the rescaling is not exact although both values are normal): the fuzzer must not
+    # demand bitwise equal results there. Raw rays (op 3: origin, direction) in the order fuzzing found them.
+    below_one = -(1.0 - 2.0 ** -53)
+    def raw_ray(origin, direction):
+        return bytes([3]) + enc_vec(origin) + enc_vec(direction)
+    rounds_up = bytes([0, PLUCKER | RESCALE]) + enc_double(2.0 ** -1022) + Geometry(FREE).encode()
+    rounds_up += raw_ray((0, 0, 0), (below_one, 16, 0)) * 5
+    rounds_up += raw_ray((0, 2, 2), (-3, 0, 0)) + raw_ray((3, 1, 8), (0, 4, -6))
+    rounds_up += raw_ray((0, 0, 0), (below_one, 16, 0))
+    write(classify, "regress_rescale_rounds_to_min_normal.bin", rounds_up)
     with_nan = classify_seed(THROUGH_POINT, 0, 10, 8)
     write(classify, "nan_point.bin", with_nan + bytes([STRUCTURE_OP]) + enc_vec((float("nan"), 0, 5)) + enc_double(1))
 
