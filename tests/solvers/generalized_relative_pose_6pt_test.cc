@@ -95,6 +95,18 @@ PoseError ClosestError(const std::vector<Rigid3d>& solutions, const Rigid3d& tru
   return best;
 }
 
+// Solves the noiseless minimal problem of `family` with `seed`: whether the true pose is among the solutions
+// (to kFoundRotationTol / kFoundTranslationTol). *num_solutions, if given, receives how many were returned.
+bool FindsTruePose(const GeneralizedRelativePose6ptOptions& options, Family family, uint64_t seed,
+                   size_t* num_solutions = nullptr) {
+  const SyntheticScene scene = MakeProblem(family, 6, 0.0, seed);
+  std::vector<Rigid3d> solutions;
+  GeneralizedRelativePose6pt(options, scene.Lines1(), scene.Lines2(), &solutions);
+  if (num_solutions != nullptr) *num_solutions = solutions.size();
+  const PoseError err = ClosestError(solutions, scene.cam2_from_cam1);
+  return err.rotation < kFoundRotationTol && err.translation < kFoundTranslationTol;
+}
+
 // CPU time since `start` (the machine may be shared: wall time would overstate it).
 double CpuMicroseconds(std::clock_t start) { return 1e6 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
 
@@ -137,12 +149,9 @@ TEST(GeneralizedRelativePose6pt, FractionOfProblemsWhereTheTruePoseIsFound) {
     double num_solutions = 0.0;
     const std::clock_t start = std::clock();
     for (int trial = 0; trial < kTrials; ++trial) {
-      const SyntheticScene scene = MakeProblem(family, 6, 0.0, 1000 + trial);
-      std::vector<Rigid3d> solutions;
-      GeneralizedRelativePose6pt(options, scene.Lines1(), scene.Lines2(), &solutions);
-      const PoseError err = ClosestError(solutions, scene.cam2_from_cam1);
-      found += err.rotation < kFoundRotationTol && err.translation < kFoundTranslationTol;
-      num_solutions += static_cast<double>(solutions.size());
+      size_t n = 0;
+      found += FindsTruePose(options, family, 1000 + trial, &n);
+      num_solutions += static_cast<double>(n);
     }
     const double us = CpuMicroseconds(start);
     std::cout << "[6pt] " << FamilyName(family) << ": true pose found in " << found << "/" << kTrials
@@ -286,13 +295,7 @@ TEST(GeneralizedRelativePose6pt, FixedStartsAloneFindTheTruePose) {
   constexpr int kTrials = 100;
   for (Family family : {Family::kPushbroom, Family::kAxialInfinite}) {
     int found = 0;
-    for (int trial = 0; trial < kTrials; ++trial) {
-      const SyntheticScene scene = MakeProblem(family, 6, 0.0, 1000 + trial);
-      std::vector<Rigid3d> solutions;
-      GeneralizedRelativePose6pt(options, scene.Lines1(), scene.Lines2(), &solutions);
-      const PoseError err = ClosestError(solutions, scene.cam2_from_cam1);
-      found += err.rotation < kFoundRotationTol && err.translation < kFoundTranslationTol;
-    }
+    for (int trial = 0; trial < kTrials; ++trial) found += FindsTruePose(options, family, 1000 + trial);
     std::cout << "[6pt] " << FamilyName(family) << " without the direction-aligning start: true pose found in "
               << found << "/" << kTrials << "\n";
     EXPECT_GE(found, kMinFoundFraction * kTrials) << FamilyName(family);

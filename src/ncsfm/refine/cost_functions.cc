@@ -4,6 +4,8 @@
 
 #include <ceres/autodiff_cost_function.h>
 
+#include "ncsfm/geometry/skew.h"
+
 namespace ncsfm {
 namespace internal {
 
@@ -98,14 +100,8 @@ bool GoldStandardView2AngularError::Evaluate(double const* const* parameters, do
   }
   if (want_pose) {
     // d(R x)/d qv = -2 qw [x]x + 2 ((qv.x) I + qv x^T - 2 x qv^T);  d(R x)/d qw = 2 qv x x;  d p2 / dt = w I.
-    Eigen::Matrix3d d_qv = (2.0 * qv.dot(x)) * Eigen::Matrix3d::Identity() + 2.0 * qv * x.transpose() -
-                           4.0 * x * qv.transpose();
-    d_qv(0, 1) += 2.0 * qw * x(2);
-    d_qv(0, 2) -= 2.0 * qw * x(1);
-    d_qv(1, 0) -= 2.0 * qw * x(2);
-    d_qv(1, 2) += 2.0 * qw * x(0);
-    d_qv(2, 0) += 2.0 * qw * x(1);
-    d_qv(2, 1) -= 2.0 * qw * x(0);
+    const Eigen::Matrix3d d_qv = (2.0 * qv.dot(x)) * Eigen::Matrix3d::Identity() + 2.0 * qv * x.transpose() -
+                                 4.0 * x * qv.transpose() - (2.0 * qw) * Skew(x);
     Eigen::Map<Eigen::Matrix<double, 2, kPoseBlockSize, Eigen::RowMajor>> jp(jacobians[0]);
     jp.leftCols<3>() = j2 * d_qv;
     jp.col(3) = j2 * uv;
@@ -113,13 +109,8 @@ bool GoldStandardView2AngularError::Evaluate(double const* const* parameters, do
   }
   if (want_point) {
     // d(R x)/dx = I + 2 qw [qv]x + 2 (qv qv^T - |qv|^2 I) (the rotation matrix of q when |q| = 1); d p2 / dw = t - o2.
-    Eigen::Matrix3d d_x = (1.0 - 2.0 * qv.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * qv * qv.transpose();
-    d_x(0, 1) -= 2.0 * qw * qv(2);
-    d_x(0, 2) += 2.0 * qw * qv(1);
-    d_x(1, 0) += 2.0 * qw * qv(2);
-    d_x(1, 2) -= 2.0 * qw * qv(0);
-    d_x(2, 0) -= 2.0 * qw * qv(1);
-    d_x(2, 1) += 2.0 * qw * qv(0);
+    const Eigen::Matrix3d d_x = (1.0 - 2.0 * qv.squaredNorm()) * Eigen::Matrix3d::Identity() +
+                                2.0 * qv * qv.transpose() + (2.0 * qw) * Skew(qv);
     Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> jh(jacobians[1]);
     jh.leftCols<3>() = j2 * d_x;
     jh.col(3) = inv_scale_ * (j2 * t_minus_o2);
