@@ -12,6 +12,7 @@
 #include "data_gen/model_camera.h"
 #include "ncsfm/camera/camera_file.h"
 #include "ncsfm/camera/glc_classify.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

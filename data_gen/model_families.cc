@@ -13,6 +13,7 @@
 #include "ncsfm/camera/generic_grid.h"
 #include "ncsfm/camera/glc.h"
 #include "ncsfm/classify/canonical_frame.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

@@ -12,6 +12,7 @@
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/testing/synthetic_scene.h"
+#include "ncsfm/util/dense_decompositions.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {

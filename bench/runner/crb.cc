@@ -7,6 +7,7 @@
 
 #include "bench/runner/scoring.h"
 #include "ncsfm/geometry/skew.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace bench {

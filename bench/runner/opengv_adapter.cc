@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 namespace bench {
 namespace internal {

@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
+#include "ncsfm/util/dense_decompositions.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {

@@ -14,6 +14,7 @@
 #include "ncsfm/camera/glc.h"
 #include "ncsfm/camera/glc_classify.h"
 #include "ncsfm/classify/classify_rays.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

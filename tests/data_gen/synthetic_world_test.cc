@@ -12,6 +12,7 @@
 
 #include "data_gen_test_util.h"
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

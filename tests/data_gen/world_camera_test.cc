@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/util/dense_decompositions.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/util/dense_decompositions.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {

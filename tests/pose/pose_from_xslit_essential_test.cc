@@ -15,6 +15,7 @@
 #include "ncsfm/solvers/essential_xslit_13pt.h"
 #include "ncsfm/solvers/essential_xslit_infinite_10pt.h"
 #include "ncsfm/testing/synthetic_scene.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

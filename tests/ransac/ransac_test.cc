@@ -6,6 +6,8 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 namespace {
 

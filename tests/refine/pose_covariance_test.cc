@@ -15,6 +15,7 @@
 #include "ncsfm/refine/manifolds.h"
 #include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/testing/synthetic_scene.h"
+#include "ncsfm/util/dense_decompositions.h"
 #include "refine_test_utils.h"
 
 namespace ncsfm {

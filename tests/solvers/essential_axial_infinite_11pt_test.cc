@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "essential_noncentral_17pt_test_util.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

@@ -16,6 +16,7 @@
 #include "ncsfm/geometry/generalized_essential.h"
 #include "ncsfm/pose/pose_from_central_essential.h"
 #include "ncsfm/testing/synthetic_scene.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

@@ -13,6 +13,7 @@
 #include <Eigen/SVD>
 
 #include "ncsfm/classify/transversal_lines.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

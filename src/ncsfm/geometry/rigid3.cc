@@ -5,6 +5,8 @@
 
 #include <Eigen/SVD>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 
 double RotationAngleBetween(const Eigen::Matrix3d& r_a, const Eigen::Matrix3d& r_b) {

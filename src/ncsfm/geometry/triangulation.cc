@@ -4,6 +4,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 namespace {
 

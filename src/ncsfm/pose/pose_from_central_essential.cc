@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 
 #include "ncsfm/geometry/skew.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

@@ -14,6 +14,7 @@
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/solvers/essential_xslit_13pt.h"
 #include "ncsfm/solvers/essential_xslit_infinite_10pt.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

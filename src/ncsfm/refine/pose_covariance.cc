@@ -7,6 +7,8 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 namespace {
 
@@ -121,7 +123,7 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
   if (u > 0) q = Eigen::JacobiSVD<Eigen::MatrixXd>(unobservable, Eigen::ComputeFullU).matrixU();
   const Eigen::MatrixXd v = q.rightCols(pose_size - u);
   const Eigen::MatrixXd reduced = v.transpose() * information * v;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (reduced + reduced.transpose()));
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(0.5 * (reduced + reduced.transpose())));
   const int k = pose_size - u;
   const double max_eig = eig.eigenvalues()(k - 1);
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(k);
@@ -160,7 +162,7 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
     const Eigen::VectorXd rho = nn.transpose() * r;
     const Eigen::MatrixXd h = g * s_pinv * g.transpose();
     out.leverage = std::clamp(h.trace(), 0.0, 1.0);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> h_eig(0.5 * (h + h.transpose()));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> h_eig(Eigen::MatrixXd(0.5 * (h + h.transpose())));
     if (!(h_eig.eigenvalues().maxCoeff() < 1.0 - kUntestableLeverageMargin)) continue;
     // (I - H)^-1 in H's eigenbasis.
     const Eigen::VectorXd z = h_eig.eigenvectors().transpose() * rho;
@@ -218,7 +220,7 @@ bool PoseCovarianceFromInformation(const Eigen::Matrix<double, 6, 6>& informatio
   if (u > 0) q = Eigen::JacobiSVD<Eigen::MatrixXd>(unobservable, Eigen::ComputeFullU).matrixU();
   const Eigen::MatrixXd v = q.rightCols(6 - u);
   const Eigen::MatrixXd reduced = v.transpose() * information * v;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (reduced + reduced.transpose()));
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(0.5 * (reduced + reduced.transpose())));
   const int k = 6 - u;
   if (k == 0 || !(eig.eigenvalues()(k - 1) > 0.0)) return false;
   const double max_eig = eig.eigenvalues()(k - 1);

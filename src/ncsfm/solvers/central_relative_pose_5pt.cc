@@ -8,6 +8,8 @@
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 namespace {
 

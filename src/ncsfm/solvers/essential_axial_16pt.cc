@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/solvers/null_space.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {

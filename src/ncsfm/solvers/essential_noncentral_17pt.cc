@@ -16,6 +16,7 @@
 #include "ncsfm/geometry/generalized_essential.h"
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/solvers/null_space.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 
@@ -143,7 +144,9 @@ Eigen::VectorXd RaySpaceSingularValuesFixed(const LinearEssentialSpec& spec, con
       if (sigma_min >= 100.0 * tolerance) return Eigen::VectorXd::Constant(1, sigma_min);
     }
   }
-  const Eigen::SelfAdjointEigenSolver<MatrixK> eig(gram, Eigen::EigenvaluesOnly);
+  // Dynamic size on purpose: this slow path runs rarely, and a fixed-size eigensolver per K cost GCC ~40 s
+  // of compile time (template instantiation) for no measurable run time.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(gram), Eigen::EigenvaluesOnly);
   const VectorK ev = eig.eigenvalues().cwiseMax(0.0);
   const double largest = ev(K - 1) > 0.0 ? ev(K - 1) : 1.0;
   return (ev / largest).cwiseSqrt();

@@ -11,6 +11,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "ncsfm/util/dense_decompositions.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {

@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
+#include "ncsfm/util/dense_decompositions.h"
+
 namespace ncsfm {
 
 double HomogeneousSolution::gap() const {
