@@ -39,6 +39,14 @@ endif()
 # sanitizer build (scripts/sanitize.sh): the test files are a third of the code and compile ~1.7x faster at
 # -O0 than at -O1 under ASan + UBSan, and they spend their time in the libraries, which keep -O1.
 set(NCSFM_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the unit-test sources (a ;-list)")
+# Per-test timeout (s). Under ASan + UBSan the numerical tests run 15-25x slower than in Release; the heaviest
+# (pose/pose_from_xslit_essential) took 125 s on one 2-core machine and over 300 s on a slower one
+# (2026-12-23, with ctest -j2), so the sanitizer build allows 900 s rather than fail on a slow CI machine.
+if(NCSFM_ENABLE_SANITIZERS)
+  set(NCSFM_TEST_TIMEOUT 900)
+else()
+  set(NCSFM_TEST_TIMEOUT 300)
+endif()
 # Fuzzers: every library is instrumented for coverage (fuzzer-no-link) and sanitized; only the fuzz
 # targets link libFuzzer's main (fuzz/CMakeLists.txt).
 set(NCSFM_FUZZING OFF)
