@@ -144,7 +144,7 @@ Eigen::VectorXd RaySpaceSingularValuesFixed(const LinearEssentialSpec& spec, con
       if (sigma_min >= 100.0 * tolerance) return Eigen::VectorXd::Constant(1, sigma_min);
     }
   }
-  // Dynamic size on purpose: this slow path runs rarely, and a fixed-size eigensolver per K cost GCC ~40 s
+  // Dynamic size on purpose: this slow path runs rarely, and a fixed-size eigensolver per K cost GCC ~36 s
   // of compile time (template instantiation) for no measurable run time.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(gram), Eigen::EigenvaluesOnly);
   const VectorK ev = eig.eigenvalues().cwiseMax(0.0);

@@ -3,23 +3,21 @@
 
 // Eigen's dense decompositions, compiled once for the whole project.
 //
-// Include this header (instead of <Eigen/SVD>, <Eigen/Eigenvalues>, <Eigen/QR>, <Eigen/LU>) in any source
+// Include this header (it includes <Eigen/SVD>, <Eigen/Eigenvalues> and <Eigen/QR>) in any source
 // file that decomposes one of the matrix types below. Each `extern template` tells the compiler that the
 // decomposition's code is already instantiated in libncsfm_util (dense_decompositions_*.cc), so the file
 // no longer instantiates and optimises it itself. The code that runs is the same; only where it is
 // compiled changes. Why: one JacobiSVD<MatrixXd> costs GCC 12 about 8.5 s of CPU at -O2 and 37 s under
 // -O1 -fsanitize=address,undefined in every file that uses it (1.5 / 1.9 s with this header; measured on a
-// file doing nothing else), and some twenty of our files used one or more of these types: the
+// file doing nothing else), and 29 of our files (library, data_gen, bench, tests) use these types: the
 // decompositions were most of the library's build time in CI.
 //
 // A type or an input expression not listed here still works: it is then instantiated where it is used.
-// SelfAdjointEigenSolver takes their input as a template argument: pass a matrix of the
-// solver's own type (e.g. Eigen::MatrixXd(0.5 * (a + a.transpose()))), not an expression, to use the
+// SelfAdjointEigenSolver takes its input as a template argument: pass a matrix of the solver's own type (e.g. Eigen::MatrixXd(0.5 * (a + a.transpose()))), not an expression, to use the
 // shared code.
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -40,16 +38,15 @@
   X(Eigen::HouseholderQR<Eigen::MatrixXd>)                                                          \
   X(Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6>>)
 
-// Solvers whose compute() is a member template: the class and compute<its own matrix type> (whose second
-// parameter is an int of options).
+// Solvers whose compute() is a member template: the class and compute<its own matrix type>.
 #define NCSFM_DENSE_EIGEN_TYPES(X)                                                                  \
-  X(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>, Eigen::MatrixXd, int)                           \
-  X(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>, Eigen::Matrix3d, int)
+  X(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>, Eigen::MatrixXd)                                \
+  X(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>, Eigen::Matrix3d)
 
 #define NCSFM_EXTERN_DECOMPOSITION(...) extern template class __VA_ARGS__;
-#define NCSFM_EXTERN_EIGEN_SOLVER(type, input, flag)                                                \
-  extern template class type;                                                                       \
-  extern template type& type::compute<input>(const Eigen::EigenBase<input>&, flag);
+#define NCSFM_EXTERN_EIGEN_SOLVER(type, input) \
+  extern template class type;                  \
+  extern template type& type::compute<input>(const Eigen::EigenBase<input>&, int);
 
 NCSFM_DENSE_SVD_TYPES(NCSFM_EXTERN_DECOMPOSITION)
 NCSFM_DENSE_QR_TYPES(NCSFM_EXTERN_DECOMPOSITION)

@@ -1,10 +1,7 @@
-// The one instantiation of the QR and LU decompositions declared extern in dense_decompositions.h (split into
+// The one instantiation of the QR decompositions declared extern in dense_decompositions.h (split into
 // three files so that a parallel build compiles them side by side).
 #include "ncsfm/util/dense_decompositions.h"
 
 #define NCSFM_INSTANTIATE_DECOMPOSITION(...) template class __VA_ARGS__;
-#define NCSFM_INSTANTIATE_EIGEN_SOLVER(type, input, flag) \
-  template class type;                                    \
-  template type& type::compute<input>(const Eigen::EigenBase<input>&, flag);
 
 NCSFM_DENSE_QR_TYPES(NCSFM_INSTANTIATE_DECOMPOSITION)

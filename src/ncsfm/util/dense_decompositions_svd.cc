@@ -3,8 +3,5 @@
 #include "ncsfm/util/dense_decompositions.h"
 
 #define NCSFM_INSTANTIATE_DECOMPOSITION(...) template class __VA_ARGS__;
-#define NCSFM_INSTANTIATE_EIGEN_SOLVER(type, input, flag) \
-  template class type;                                    \
-  template type& type::compute<input>(const Eigen::EigenBase<input>&, flag);
 
 NCSFM_DENSE_SVD_TYPES(NCSFM_INSTANTIATE_DECOMPOSITION)
