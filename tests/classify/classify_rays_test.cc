@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/random.h"
 
@@ -90,6 +91,7 @@ class ClassifyRaysRateTest : public ::testing::TestWithParam<RateCase> {};
 
 // Rays of every class, moved and scaled at random, are classified correctly in >= 99% of the trials.
 TEST_P(ClassifyRaysRateTest, ClassifiesMovedAndScaledScenes) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const RateCase& param = GetParam();
   const ClassifyOptions options;
   Random rng(17);

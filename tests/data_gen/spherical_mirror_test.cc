@@ -7,6 +7,7 @@
 
 #include "ncsfm/classify/classify_rays.h"
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/util/random.h"
 
 namespace ncsfm {
@@ -115,7 +116,7 @@ int BruteForceReflectionCount(const Eigen::Vector3d& eye, const SphereMirror& mi
 }
 
 TEST(SphericalMirror, NoReflectionIsMissedOnEitherSideOfTheAxis) {
-  constexpr int kBruteForceTrials = 300;
+  constexpr int kBruteForceTrials = testing_sanitizers::SanitizerTrials(300);
   Random rng(6);
   int seen = 0;
   for (int trial = 0; trial < kBruteForceTrials; ++trial) {

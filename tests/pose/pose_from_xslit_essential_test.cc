@@ -14,6 +14,7 @@
 
 #include "ncsfm/solvers/essential_xslit_13pt.h"
 #include "ncsfm/solvers/essential_xslit_infinite_10pt.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/dense_decompositions.h"
 
@@ -201,7 +202,7 @@ class XSlitPoseTest : public ::testing::TestWithParam<Mode> {};
 // candidate is the truth to round-off.
 TEST_P(XSlitPoseTest, NoiselessIsExact) {
   const Mode mode = GetParam();
-  constexpr int kTrials = 200;
+  constexpr int kTrials = testing_sanitizers::SanitizerTrials(200);
   for (int multiple : {1, 3, 100}) {
     const int n = multiple * MinimalCount(mode);
     double worst_rotation = 0.0, worst_translation = 0.0, worst_parameters = 0.0;
@@ -296,6 +297,7 @@ Reference MathTable(Mode mode) {
 }
 
 TEST_P(XSlitPoseTest, NoiseAccuracyIsNoWorseThanMathTable) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const Mode mode = GetParam();
   const NoiseStatistics s = MeasureNoise(mode, kMathNoiseRad, 200, 90000);
   std::printf("[%s] 1e-3 rad RMS (measured %.2e), N = 100, 200 trials: median rotation %.3f deg, |dt| %.4f, "
@@ -313,6 +315,7 @@ TEST_P(XSlitPoseTest, NoiseAccuracyIsNoWorseThanMathTable) {
 
 // Errors grow about linearly with the noise (each doubling of the noise: x1.4 to x2.8).
 TEST_P(XSlitPoseTest, ErrorsGrowSmoothlyWithNoise) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const Mode mode = GetParam();
   double previous = 0.0;
   for (double scale : {0.25, 0.5, 1.0, 2.0}) {
@@ -520,6 +523,7 @@ TEST(PoseFromXSlitEssential, InvalidInputIsRejected) {
 // of dimension 5 (two finite slits) or 8 (finite + infinite) there (MATH.md §3), so it fails, while the
 // x-slit solvers succeed. Rays from the generator, 1/800 rad RMS noise (MATH.md's model), N = 100.
 TEST(PoseFromXSlitEssential, SucceedsWhereOpenGvSeventeenPointFails) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   constexpr int kTrials = 100;
   constexpr double kFailureDeg = 5.0;
   const double sigma = (1.0 / 800.0) / std::sqrt(2.0);

@@ -14,6 +14,7 @@
 #include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/manifolds.h"
 #include "ncsfm/refine/refine_relative_pose.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/dense_decompositions.h"
 #include "refine_test_utils.h"
@@ -296,6 +297,7 @@ class CovarianceSpread : public ::testing::TestWithParam<SpreadCase> {};
 // e^T Sigma^+ e (e = [omega; dt] error of the estimate, Sigma^+ the pseudo-inverse: observable directions only)
 // is within 15 % of the number of observable degrees of freedom. Sigma is scaled by the a-posteriori noise.
 TEST_P(CovarianceSpread, NormalisedErrorsMatchTheObservableDof) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   constexpr int kTrials = 200;
   constexpr double kRelTol = 0.15;
   const CameraClass c = GetParam().camera_class;
@@ -428,6 +430,7 @@ TEST(UnobservablePoseDirections, AreNullMotionsOfTheNoiselessProblem) {
 // but the scale of t is barely observable: its reported standard deviation is a large fraction of |t|, and
 // matches the spread of |t| over repeated noise.
 TEST(RefineCovariance, NearlyCentralCameraHasAWeakScale) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   constexpr int kTrials = 200;
   auto refine_scene = [](double rig_radius, int trials, double* scale_std, double* rotation_std,
                          double* scale_rms_error, double* t_norm) {

@@ -10,6 +10,7 @@
 
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/pose/relative_pose_candidate.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "refine_test_utils.h"
 
@@ -259,6 +260,7 @@ class CramerRao : public ::testing::TestWithParam<CramerRaoCase> {};
 // 10 % of the bound: the refinement is an efficient estimator. (Classes whose rays keep their origin under
 // MakeSyntheticScene's noise, so that its noise is exactly sigma per tangent axis of each ray.)
 TEST_P(CramerRao, ErrorsReachTheBound) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   constexpr int kNumCorrespondences = 100;
   constexpr int kTrials = 200;
   constexpr double kRelTol = 0.10;

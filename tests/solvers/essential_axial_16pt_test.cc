@@ -1,4 +1,5 @@
 #include "ncsfm/solvers/essential_axial_16pt.h"
+#include "ncsfm/testing/sanitizers.h"
 
 #include <cmath>
 #include <vector>
@@ -33,7 +34,7 @@ class Axial16ptExactTest : public ::testing::TestWithParam<int> {};
 TEST_P(Axial16ptExactTest, RecoversThePoseToRoundOff) {
   const int n = GetParam();
   double worst_rot = 0.0, worst_t = 0.0;
-  for (int seed = 0; seed < kTrials; ++seed) {
+  for (int seed = 0; seed < testing_sanitizers::SanitizerTrials(kTrials); ++seed) {
     const test::Problem p = test::MakeProblem(Options(n, 0.0, M_PI, seed), /*move_frames=*/true);
     const test::Outcome o = test::Solve(kClass, p);
     ASSERT_EQ(o.num_solutions, 1) << "seed " << seed << ": " << o.diagnostics.status.ToString();

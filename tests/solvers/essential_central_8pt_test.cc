@@ -15,6 +15,7 @@
 
 #include "ncsfm/geometry/generalized_essential.h"
 #include "ncsfm/pose/pose_from_central_essential.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/util/dense_decompositions.h"
 
@@ -93,7 +94,7 @@ class Noiseless8ptTest : public ::testing::TestWithParam<int> {};
 TEST_P(Noiseless8ptTest, RecoversThePoseInEveryTrial) {
   const int n = GetParam();
   double worst_rotation = 0.0, worst_direction = 0.0, worst_essential = 0.0;
-  for (uint64_t seed = 0; seed < 200; ++seed) {
+  for (uint64_t seed = 0; seed < static_cast<uint64_t>(testing_sanitizers::SanitizerTrials(200)); ++seed) {
     const SyntheticScene scene = MakeSyntheticScene(CentralOptions(n, seed));  // R uniform up to 180 deg
     PoseErrors errors;
     ReducedEssential essential;

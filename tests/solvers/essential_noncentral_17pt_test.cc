@@ -8,6 +8,7 @@
 
 #include "essential_noncentral_17pt_test_util.h"
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/testing/sanitizers.h"
 
 namespace ncsfm {
 namespace {
@@ -36,7 +37,7 @@ class Noncentral17ptExactTest : public ::testing::TestWithParam<int> {};
 TEST_P(Noncentral17ptExactTest, RecoversThePoseToRoundOff) {
   const int n = GetParam();
   double worst_rot = 0.0, worst_t = 0.0;
-  for (int seed = 0; seed < kTrials; ++seed) {
+  for (int seed = 0; seed < testing_sanitizers::SanitizerTrials(kTrials); ++seed) {
     const test::Problem p = test::MakeProblem(Options(n, 0.0, M_PI, seed), /*move_frames=*/true);
     const test::Outcome o = test::Solve(kClass, p);
     ASSERT_EQ(o.num_solutions, 1) << "seed " << seed << ": " << o.diagnostics.status.ToString();

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 
 namespace ncsfm {
@@ -88,7 +89,7 @@ TEST(EssentialXSlit13pt, MatrixIsTheLiftedGeneralizedEssential) {
 // both the SVD path and the normal-equations path (N > 2000).
 TEST(EssentialXSlit13pt, NoiselessRecoversTheTrueMatrix) {
   for (int n : {13, 39, 1300, 2500}) {
-    const int trials = n > 2000 ? 10 : 200;
+    const int trials = testing_sanitizers::SanitizerTrials(n > 2000 ? 10 : 200);
     double worst = 0.0;
     for (int trial = 0; trial < trials; ++trial) {
       const SyntheticScene scene = XSlitScene(n, 1000 * n + trial);

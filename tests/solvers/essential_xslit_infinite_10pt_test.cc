@@ -8,6 +8,7 @@
 
 #include "ncsfm/geometry/generalized_essential.h"
 #include "ncsfm/geometry/skew.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 
 namespace ncsfm {
@@ -107,7 +108,7 @@ TEST(EssentialXSlitInfinite10pt, FlippingAViewNegatesTheMatrix) {
 
 TEST(EssentialXSlitInfinite10pt, NoiselessRecoversTheTrueMatrix) {
   for (int n : {10, 30, 1000, 2500}) {
-    const int trials = n > 2000 ? 10 : 200;
+    const int trials = testing_sanitizers::SanitizerTrials(n > 2000 ? 10 : 200);
     double worst = 0.0;
     for (int trial = 0; trial < trials; ++trial) {
       const SyntheticScene scene = PushbroomScene(n, 1000 * n + trial);

@@ -13,6 +13,7 @@
 #include <opengv/relative_pose/methods.hpp>
 
 #include "ncsfm/geometry/generalized_essential.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 
 namespace ncsfm {
@@ -141,6 +142,7 @@ TEST(GeneralizedRelativePose6pt, NoiselessMinimalIsExactOnEveryFamily) {
 
 // How often the true pose is among the returned solutions (noiseless, rotations up to 180 deg).
 TEST(GeneralizedRelativePose6pt, FractionOfProblemsWhereTheTruePoseIsFound) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const GeneralizedRelativePose6ptOptions options;
   constexpr int kTrials = 100;
   int total = 0, total_found = 0;
@@ -181,6 +183,7 @@ TEST(GeneralizedRelativePose6pt, HandlesRotationsNear180Degrees) {
 
 // Error grows smoothly (about linearly) with the noise, minimal and least-squares.
 TEST(GeneralizedRelativePose6pt, ErrorGrowsSmoothlyWithNoise) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const GeneralizedRelativePose6ptOptions options;
   for (int n : {6, 50}) {
     std::vector<double> medians;
@@ -290,6 +293,7 @@ TEST(GeneralizedRelativePose6pt, RejectsBadInput) {
 // The fixed start set alone (as RANSAC uses it for the classes whose ray directions lie in planes, where
 // the direction-aligning start is degenerate) still reaches the true pose of noiseless problems.
 TEST(GeneralizedRelativePose6pt, FixedStartsAloneFindTheTruePose) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   GeneralizedRelativePose6ptOptions options;
   options.direction_aligning_start = false;
   constexpr int kTrials = 100;
@@ -328,6 +332,7 @@ OpenGVData ToOpenGV(const SyntheticScene& scene) {
 // Side by side with opengv::relative_pose::sixpt (Stewénius, rotations only) and ge (Kneip-Li, local,
 // started 10 deg from the truth) on the same noiseless and 1e-3 rad data, rigs, N = 6.
 TEST(GeneralizedRelativePose6pt, ComparedWithOpenGV) {
+  NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   const GeneralizedRelativePose6ptOptions options;
   constexpr int kTrials = 40;
   for (double noise : {0.0, 1e-3}) {

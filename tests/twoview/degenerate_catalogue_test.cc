@@ -20,6 +20,7 @@
 
 #include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/pose/pose_from_central_essential.h"
+#include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
 #include "ncsfm/twoview/estimate_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
@@ -285,11 +286,13 @@ TEST(DegenerateCatalogue, ExtremeScales) {
   }
 }
 
-// 1e6 correspondences through the linear path: bounded time and memory, and the exact pose.
+// 1e6 correspondences through the linear path: bounded time and memory, and the exact pose (1e5 under the
+// sanitizers, where this size alone took 61 s: the same code paths, a tenth of the data).
 TEST(DegenerateCatalogue, MillionCorrespondencesLinear) {
+  const int n = testing_sanitizers::kUnderSanitizers ? 100000 : 1000000;
   SyntheticSceneOptions o;
   o.camera_class = CameraClass::kNonCentral;
-  o.num_correspondences = 1000000;
+  o.num_correspondences = n;
   o.seed = 600;
   const SyntheticScene scene = MakeSyntheticScene(o);
   RelativePoseReport report;
@@ -297,13 +300,13 @@ TEST(DegenerateCatalogue, MillionCorrespondencesLinear) {
   const Status s = EstimateRelativePose(RelativePoseOptions(), scene.rays1, scene.rays2, &report);
   const double seconds = SecondsSince(start);
   ASSERT_TRUE(s.ok()) << s.ToString();
-  EXPECT_EQ(report.num_correspondences, 1000000);
-  EXPECT_EQ(report.residuals.size(), 1000000u);
+  EXPECT_EQ(report.num_correspondences, n);
+  EXPECT_EQ(report.residuals.size(), static_cast<size_t>(n));
   EXPECT_LT(RotationAngleBetween(report.best()->cam2_from_cam1.rotation, scene.cam2_from_cam1.rotation) * kRadToDeg,
             kMaxRotationErrorDeg);
   EXPECT_LT((report.best()->cam2_from_cam1.translation - scene.cam2_from_cam1.translation).norm(),
             kMaxRelativeTranslationError * scene.cam2_from_cam1.translation.norm());
-  std::printf("1e6 correspondences, linear non-central: %.2f s\n", seconds);
+  std::printf("%d correspondences, linear non-central: %.2f s\n", n, seconds);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "data_gen/robust_matrix.h"
+#include "ncsfm/testing/sanitizers.h"
 
 namespace ncsfm {
 namespace {
@@ -28,15 +29,10 @@ struct Cell {
 
 // Trials per cell in CTest (ncsfm_bench --preset=robust_matrix runs 100 of each, 89 s on 2 cores): the first of the
 // cell's 100. A cell of 100 trials passes with at most 1 failure, and so must its subset.
-#ifndef NCSFM_SANITIZED_BUILD
-constexpr int kTrialsN100 = 100;
-constexpr int kTrialsN1000 = 20;
-#else
-// Under ASan + UBSan (15-25x slower, measured: rig 146 s, spherical_mirror > 300 s with the counts above) the
+// Under ASan + UBSan (15-25x slower, measured: rig 146 s, spherical_mirror > 300 s with the Release counts) the
 // matrix is there to run the robust pipeline on every family under the sanitizers, so fewer of the same trials.
-constexpr int kTrialsN100 = 10;
-constexpr int kTrialsN1000 = 2;
-#endif
+constexpr int kTrialsN100 = testing_sanitizers::kUnderSanitizers ? 10 : 100;
+constexpr int kTrialsN1000 = testing_sanitizers::kUnderSanitizers ? 2 : 20;
 constexpr int kMaxFailures = 1;
 // RANSAC's sample cap (the default).
 constexpr int kMaxIterations = 100000;
