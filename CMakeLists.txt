@@ -30,6 +30,19 @@ endif()
 # does return 16-byte aligned blocks on x86-64 (its chunks and redzones are multiples of 16), so
 # restoring Eigen's default keeps the sanitized code ABI-compatible with those libraries.
 set(NCSFM_SANITIZER_DEFINES -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+# Fuzzers (clang only) need the sanitizers too, so NCSFM_BUILD_FUZZERS implies NCSFM_ENABLE_SANITIZERS: one
+# build directory then runs both the unit tests and the fuzz targets under ASan + UBSan (scripts/sanitize.sh,
+# scripts/fuzz.sh). libFuzzer's coverage instrumentation goes only on the sources that decide what an input is
+# (ncsfm_fuzz_coverage in cmake/NcsfmHelpers.cmake), not on the numerical code under them: fuzz/README.md.
+set(NCSFM_FUZZING OFF)
+if(NCSFM_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(NCSFM_FUZZING ON)
+    set(NCSFM_ENABLE_SANITIZERS ON)
+  else()
+    message(WARNING "NCSFM_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14); fuzz/ is skipped")
+  endif()
+endif()
 if(NCSFM_ENABLE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       ${NCSFM_SANITIZER_DEFINES})
@@ -46,19 +59,6 @@ if(NCSFM_ENABLE_SANITIZERS)
   set(NCSFM_TEST_TIMEOUT 900)
 else()
   set(NCSFM_TEST_TIMEOUT 300)
-endif()
-# Fuzzers: every library is instrumented for coverage (fuzzer-no-link) and sanitized; only the fuzz
-# targets link libFuzzer's main (fuzz/CMakeLists.txt).
-set(NCSFM_FUZZING OFF)
-if(NCSFM_BUILD_FUZZERS)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    set(NCSFM_FUZZING ON)
-    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                        -fno-sanitize-recover=undefined ${NCSFM_SANITIZER_DEFINES})
-    add_link_options(-fsanitize=address,undefined)
-  else()
-    message(WARNING "NCSFM_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14); fuzz/ is skipped")
-  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -27,6 +27,17 @@ function(ncsfm_add_internal_library)
   target_link_libraries(${ARG_NAME} PUBLIC ${ARG_PUBLIC_LINK_LIBS} PRIVATE ${ARG_PRIVATE_LINK_LIBS})
 endfunction()
 
+# ncsfm_fuzz_coverage(<source>...): in a fuzzing build (NCSFM_BUILD_FUZZERS with clang: NCSFM_FUZZING), these
+# sources of the current directory get libFuzzer's coverage instrumentation (-fsanitize=fuzzer-no-link), which
+# guides the fuzz targets' search for inputs. Only the code that decides what an input is (readers, checks,
+# dispatch): tracing every comparison of the numerical code beneath made the unit tests of the same sanitizer
+# build several times slower (fuzz/README.md).
+function(ncsfm_fuzz_coverage)
+  if(NCSFM_FUZZING)
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
 # ncsfm_add_test(NAME <name> SRCS ... [LINK_LIBS ...])
 # Registers the ctest test "<module>/<name>", where <module> is the folder under tests/,
 # so that `ctest -R solvers/` runs one module's tests. The test's own sources get

@@ -1,9 +1,10 @@
-# libFuzzer targets (clang only; the top-level CMakeLists.txt adds this folder when NCSFM_BUILD_FUZZERS=ON
-# and instruments every library with -fsanitize=fuzzer-no-link,address,undefined). Run them with
-# scripts/fuzz.sh; fuzz/README.md lists the targets, their contracts and the seed corpora.
+# libFuzzer targets (clang only; the top-level CMakeLists.txt adds this folder when NCSFM_BUILD_FUZZERS=ON,
+# sanitizes everything with -fsanitize=address,undefined and adds libFuzzer's coverage instrumentation,
+# -fsanitize=fuzzer-no-link, to the sources that ncsfm_fuzz_coverage names and to the sources here). Run them
+# with scripts/fuzz.sh; fuzz/README.md lists the targets, their contracts and the seed corpora.
 add_library(ncsfm_fuzz_support STATIC fuzz_support.cc ray_decoder.cc)
 target_link_libraries(ncsfm_fuzz_support PUBLIC ncsfm_geometry ncsfm_io Eigen3::Eigen)
-target_compile_options(ncsfm_fuzz_support PRIVATE -Wall -Wextra)
+target_compile_options(ncsfm_fuzz_support PRIVATE -Wall -Wextra -fsanitize=fuzzer-no-link)
 
 # ncsfm_add_fuzzer(NAME <name> SRCS ... LINK_LIBS ...): the executable fuzz_<name>; its seed corpus is
 # fuzz/corpus/<name>/ and its dictionary, if any, fuzz/dict/<name>.dict.
@@ -11,7 +12,7 @@ function(ncsfm_add_fuzzer)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;LINK_LIBS" ${ARGN})
   set(target fuzz_${ARG_NAME})
   add_executable(${target} ${ARG_SRCS})
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -fsanitize=fuzzer-no-link)
   target_link_libraries(${target} PRIVATE ncsfm_fuzz_support ${ARG_LINK_LIBS})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   set_property(GLOBAL APPEND PROPERTY NCSFM_FUZZERS ${ARG_NAME})

@@ -1,46 +1,28 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (fuzz/, clang-14, ASan + UBSan) in ./build-fuzz and runs each one for a
+# Builds the libFuzzer targets (fuzz/, clang-14, ASan + UBSan) in ./build-asan, the sanitizer build that
+# scripts/sanitize.sh's unit tests use too (scripts/sanitized_build.sh), and runs each one for a
 # bounded time on a scratch copy of its seed corpus (fuzz/corpus/<target>/ is never written). Exits
 # non-zero if any target crashes, hangs, leaks or breaks its contract, and prints the reproducer path.
 #
 #   NCSFM_FUZZ_SECONDS   seconds per target (default 20)
-#   NCSFM_FUZZ_TARGETS   space-separated subset of the targets (default: all in build-fuzz/fuzz/fuzzers.txt)
+#   NCSFM_FUZZ_TARGETS   space-separated subset of the targets (default: all in <build dir>/fuzz/fuzzers.txt)
 #   NCSFM_FUZZ_MAX_LEN   -max_len in bytes (default 4096)
 #   NCSFM_FUZZ_FORK      libFuzzer -fork=N worker processes (default 0: one in-process run)
-#   NCSFM_FUZZ_BUILD_DIR build directory (default build-fuzz); reproducers go to <build dir>/fuzz-artifacts/
+#   NCSFM_FUZZ_BUILD_DIR build directory (default: NCSFM_ASAN_BUILD_DIR, else build-asan); reproducers go to
+#                        <build dir>/fuzz-artifacts/
 #   NCSFM_JOBS           build parallelism (default 2)
-# Reproduce a crash:  ./build-fuzz/fuzz/fuzz_<target> <reproducer>   (NCSFM_FUZZ_VERBOSE=1 prints the
+# Reproduce a crash:  ./build-asan/fuzz/fuzz_<target> <reproducer>   (NCSFM_FUZZ_VERBOSE=1 prints the
 # decoded rays for the decoder-driven targets).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${NCSFM_JOBS:-2}
 SECONDS_PER_TARGET=${NCSFM_FUZZ_SECONDS:-20}
 MAX_LEN=${NCSFM_FUZZ_MAX_LEN:-4096}
-BUILD_DIR=${NCSFM_FUZZ_BUILD_DIR:-build-fuzz}
+BUILD_DIR=${NCSFM_FUZZ_BUILD_DIR:-${NCSFM_ASAN_BUILD_DIR:-build-asan}}
 FORK=${NCSFM_FUZZ_FORK:-0}
 
-# The library's own dependencies (scripts/setup.sh), then clang-14 with its fuzzer and sanitizer runtimes.
-bash scripts/setup.sh
-fuzz_packages=(clang-14 libclang-rt-14-dev)
-missing=()
-for p in "${fuzz_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
-
-export CCACHE_BASEDIR="$PWD"
-# Debug keeps assertions (Eigen's bounds checks, glog DCHECKs) on; -O1 keeps the fuzzers fast;
-# -gline-tables-only keeps file:line in reports at a fraction of -g's compile time.
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DNCSFM_BUILD_FUZZERS=ON -DNCSFM_BUILD_TESTS=OFF \
-  -DNCSFM_BUILD_APPS=OFF -DNCSFM_BUILD_BENCHMARKS=OFF > /dev/null
-cmake --build "$BUILD_DIR" -j"$JOBS" --target ncsfm_fuzzers
+# Nothing to compile when scripts/sanitize.sh has just built the same directory.
+bash scripts/sanitized_build.sh "$BUILD_DIR" ncsfm_fuzzers
 
 if [ -n "${NCSFM_FUZZ_TARGETS:-}" ]; then
   read -r -a targets <<< "$NCSFM_FUZZ_TARGETS"

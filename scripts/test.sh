@@ -2,9 +2,9 @@
 # Set up, build, and run the whole test suite:
 #  1. the unit tests (ctest, Release build in ./build), then an install of ncsfm into a scratch prefix and a
 #     build of tests/cmake_consumer against it;
-#  2. the reliability checks (issue 8, fuzz/README.md): the unit tests again under ASan + UBSan (GCC, ./build-asan,
-#     scripts/sanitize.sh), then every libFuzzer target for NCSFM_FUZZ_SECONDS (default 20) seconds each
-#     (clang, ./build-fuzz, scripts/fuzz.sh).
+#  2. the reliability checks (issue 8, fuzz/README.md): the unit tests again under ASan + UBSan
+#     (scripts/sanitize.sh), then every libFuzzer target for NCSFM_FUZZ_SECONDS (default 20) seconds each
+#     (scripts/fuzz.sh), both from one clang build in ./build-asan (scripts/sanitized_build.sh).
 # Each part prints its own PASSED/FAILED line; the script fails if any part fails.
 #
 #   NCSFM_SKIP_SANITIZERS=1  skip part 2 (quick local runs; CI runs everything)

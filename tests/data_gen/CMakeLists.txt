@@ -27,3 +27,9 @@ if(TARGET ncsfm_datagen)
     set_tests_properties(data_gen/cli_${case} PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+# ctest -j2 starts tests in decreasing COST; CTest's own timings (Testing/Temporary/CTestCostData.txt) replace
+# these after a first run, but a fresh CI clone has none, and a long test started last ran alone at the end.
+# Seconds measured under the sanitizers (clang ASan + UBSan, 2026-12-24), where the order matters most.
+set_tests_properties(data_gen/synthetic_world PROPERTIES COST 119)
+set_tests_properties(data_gen/families PROPERTIES COST 61)
+set_tests_properties(data_gen/world_truth PROPERTIES COST 35)

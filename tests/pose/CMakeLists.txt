@@ -11,3 +11,5 @@ ncsfm_add_test(NAME pose_from_xslit_essential SRCS pose_from_xslit_essential_tes
 # Central cameras (finite and infinite centre).
 ncsfm_add_test(NAME pose_from_central_essential SRCS pose_from_central_essential_test.cc
   LINK_LIBS ncsfm_pose ncsfm_testing)
+# Longest tests first under ctest -j (COST: see tests/data_gen/CMakeLists.txt).
+set_tests_properties(pose/pose_from_xslit_essential PROPERTIES COST 33)

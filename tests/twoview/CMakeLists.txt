@@ -12,3 +12,6 @@ foreach(family rig axial_bar spherical_mirror central xslit pushbroom random_ray
   set_tests_properties(twoview/robust_matrix/${family} PROPERTIES TIMEOUT ${NCSFM_TEST_TIMEOUT})
 endforeach()
 ncsfm_add_test(NAME degenerate_catalogue SRCS degenerate_catalogue_test.cc LINK_LIBS ncsfm_twoview ncsfm_testing)
+# Longest tests first under ctest -j (COST: see tests/data_gen/CMakeLists.txt).
+set_tests_properties(twoview/estimate_relative_pose_robust PROPERTIES COST 87)
+set_tests_properties(twoview/estimate_relative_pose PROPERTIES COST 30)
