@@ -114,6 +114,14 @@ TEST(CatadioptricSphere, ValidationParamsClone) {
   p.camera.fx = -3;
   EXPECT_FALSE(CatadioptricSphereModel::Create(p, &error));
   EXPECT_NE(error.find("camera.fx"), std::string::npos) << error;
+  // Finite coordinates whose squared length overflows (fuzz/camera_file found 1e308: |c| = inf passed the
+  // outside-the-mirror check and the canonical frame came out NaN).
+  p = Params(false);
+  p.sphere_centre.y() = 1e308;
+  EXPECT_FALSE(CatadioptricSphereModel::Create(p, &error));
+  EXPECT_NE(error.find("sphere_centre: too large"), std::string::npos) << error;
+  p.sphere_centre.y() = 1e150;  // large but representable: a valid (distant) mirror
+  EXPECT_TRUE(CatadioptricSphereModel::Create(p, &error)) << error;
   auto cam = CatadioptricSphereModel::Create(Params(false), &error);
   std::vector<double> v = cam->Params();
   ASSERT_EQ(v.size(), 13u);

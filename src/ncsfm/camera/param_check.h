@@ -26,8 +26,11 @@ inline bool CheckPositive(const std::string& name, double value, std::string* er
   return value > 0.0 || Fail(error, name + ": must be > 0, got " + std::to_string(value));
 }
 
+// Finite, and so is its squared length (the models square lengths: a component of 1e308 passed allFinite() but
+// made |v| infinite and the canonical frame NaN; found by fuzz/camera_file).
 inline bool CheckFiniteVector(const std::string& name, const Eigen::Vector3d& value, std::string* error) {
-  return value.allFinite() || Fail(error, name + ": must be finite");
+  if (!value.allFinite()) return Fail(error, name + ": must be finite");
+  return std::isfinite(value.squaredNorm()) || Fail(error, name + ": too large (its squared length overflows)");
 }
 
 inline bool CheckNonZeroVector(const std::string& name, const Eigen::Vector3d& value, std::string* error) {
