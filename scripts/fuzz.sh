@@ -10,12 +10,11 @@
 #   NCSFM_FUZZ_FORK      libFuzzer -fork=N worker processes (default 0: one in-process run)
 #   NCSFM_FUZZ_BUILD_DIR build directory (default: NCSFM_ASAN_BUILD_DIR, else build-asan); reproducers go to
 #                        <build dir>/fuzz-artifacts/
-#   NCSFM_JOBS           build parallelism (default 2)
+#   NCSFM_JOBS           build parallelism (default 2; read by scripts/sanitized_build.sh)
 # Reproduce a crash:  ./build-asan/fuzz/fuzz_<target> <reproducer>   (NCSFM_FUZZ_VERBOSE=1 prints the
 # decoded rays for the decoder-driven targets).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-JOBS=${NCSFM_JOBS:-2}
 SECONDS_PER_TARGET=${NCSFM_FUZZ_SECONDS:-20}
 MAX_LEN=${NCSFM_FUZZ_MAX_LEN:-4096}
 BUILD_DIR=${NCSFM_FUZZ_BUILD_DIR:-${NCSFM_ASAN_BUILD_DIR:-build-asan}}

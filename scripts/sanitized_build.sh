@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Configures and builds the sanitizer build directory that scripts/sanitize.sh (the unit tests) and
 # scripts/fuzz.sh (the libFuzzer targets) share, so that CI compiles the sanitized libraries once:
-# clang-14 with ASan + UBSan everywhere and libFuzzer's coverage instrumentation on the libraries the fuzz
-# targets explore (top-level CMakeLists.txt, NCSFM_FUZZ_COVERAGE_LIBS; fuzz/README.md says why).
+# clang-14 with ASan + UBSan everywhere and libFuzzer's coverage instrumentation on the sources the fuzz
+# targets explore (ncsfm_fuzz_coverage in cmake/NcsfmHelpers.cmake; fuzz/README.md says why).
 # Debug keeps assertions (Eigen's bounds checks, glog's DCHECKs) on; -O1 keeps the numerical tests and the
 # fuzzers fast; -gline-tables-only keeps file:line in every report at a fraction of -g's compile time; the
 # test files themselves compile at -O0 (NCSFM_TEST_COMPILE_OPTIONS; the libraries under test keep -O1).
