@@ -2,3 +2,4 @@ ncsfm_add_test(NAME cost_functions SRCS cost_functions_test.cc LINK_LIBS ncsfm_r
 ncsfm_add_test(NAME manifolds SRCS manifolds_test.cc LINK_LIBS ncsfm_refine)
 ncsfm_add_test(NAME refine_relative_pose SRCS refine_relative_pose_test.cc LINK_LIBS ncsfm_refine ncsfm_testing)
 ncsfm_add_test(NAME pose_covariance SRCS pose_covariance_test.cc LINK_LIBS ncsfm_refine ncsfm_testing)
+ncsfm_add_test(NAME pose_covariance_mirror SRCS pose_covariance_mirror_test.cc LINK_LIBS ncsfm_refine ncsfm_testing ncsfm_datagen_lib)
