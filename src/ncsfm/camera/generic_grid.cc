@@ -1,8 +1,11 @@
 #include "ncsfm/camera/generic_grid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -20,6 +23,13 @@ struct GenericGridModel::Data {
   PluckerLine slit_b;              // x-slit: slit B in the canonical frame (unit direction)
   Eigen::Vector3d plane_normal;    // x-slit finite + infinite: unit normal of a3 = W a2, i.e. (0, -W, 1)/|.|
   std::vector<Features> features;  // per node, row-major
+  Rigid3d local_from_canonical;    // frame.canonical_from_local.Inverse()
+  // Project's coarse search: the nodes of rows and columns StridedIndices(rows, coarse_stride_r) x (cols,
+  // coarse_stride_c), row-major, each as (origin, unit direction) in plain numbers (the scan is the hot loop of
+  // Project; Eigen's small expressions there cost many calls where the compiler does not inline them).
+  int coarse_stride_r = 1, coarse_stride_c = 1;
+  std::vector<std::array<double, 6>> coarse_nodes;
+  std::vector<std::pair<int, int>> coarse_index;  // (row, col) of coarse_nodes[k]
 };
 
 namespace {
@@ -71,6 +81,14 @@ std::vector<int> StridedIndices(int n, int stride) {
   for (int i = 0; i < n; i += stride) indices.push_back(i);
   if (indices.back() != n - 1) indices.push_back(n - 1);
   return indices;
+}
+
+// Project's search score of a node: the cosine of the angle between its direction u and point p - o, o its
+// origin; -2 where undefined (p = o, or a zero direction). `u_norm` is |u|.
+inline double Alignment(const double* o, const double* u, double u_norm, const double* p) {
+  const double vx = p[0] - o[0], vy = p[1] - o[1], vz = p[2] - o[2];
+  const double n = std::sqrt(vx * vx + vy * vy + vz * vz) * u_norm;
+  return n > 0.0 ? (vx * u[0] + vy * u[1] + vz * u[2]) / n : -2.0;
 }
 
 }  // namespace
@@ -153,6 +171,19 @@ std::unique_ptr<GenericGridModel> GenericGridModel::Create(int width, int height
       data->features[static_cast<size_t>(i) * grid.num_cols + j] = f;
     }
   }
+  data->local_from_canonical = c.Inverse();
+  // Project's coarse search grid: about 48 x 48 nodes.
+  data->coarse_stride_r = std::max(1, grid.num_rows / 48);
+  data->coarse_stride_c = std::max(1, grid.num_cols / 48);
+  for (const int i : StridedIndices(grid.num_rows, data->coarse_stride_r)) {
+    for (const int j : StridedIndices(grid.num_cols, data->coarse_stride_c)) {
+      const Ray& r = grid.node(i, j);
+      const double norm = r.direction.norm();
+      const Eigen::Vector3d u = norm > 0.0 ? Eigen::Vector3d(r.direction / norm) : Eigen::Vector3d::Zero();
+      data->coarse_nodes.push_back({r.origin.x(), r.origin.y(), r.origin.z(), u.x(), u.y(), u.z()});
+      data->coarse_index.emplace_back(i, j);
+    }
+  }
   data->grid = std::make_shared<const RayGrid>(std::move(grid));
   return std::unique_ptr<GenericGridModel>(new GenericGridModel(data));
 }
@@ -165,6 +196,15 @@ CameraClass GenericGridModel::camera_class() const { return data_->frame.camera_
 CanonicalFrame GenericGridModel::canonical_frame() const { return data_->frame; }
 
 bool GenericGridModel::RayAtGrid(double gx, double gy, Ray* ray) const {
+  Eigen::Vector3d origin, direction;
+  if (!CanonicalRayAtGrid(gx, gy, &origin, &direction)) return false;
+  const Rigid3d& local_from_canonical = data_->local_from_canonical;
+  *ray = Ray(local_from_canonical * origin, local_from_canonical.rotation * direction);
+  return true;
+}
+
+bool GenericGridModel::CanonicalRayAtGrid(double gx, double gy, Eigen::Vector3d* canonical_origin,
+                                          Eigen::Vector3d* canonical_direction) const {
   const Data& data = *data_;
   const RayGrid& grid = *data.grid;
   const int cols = grid.num_cols, rows = grid.num_rows;
@@ -236,9 +276,8 @@ bool GenericGridModel::RayAtGrid(double gx, double gy, Ray* ray) const {
   const double norm = direction.norm();
   if (!(norm > 0.0) || !std::isfinite(norm)) return false;
   direction /= norm;
-  const Eigen::Vector3d origin = point + (o - point).dot(direction) * direction;
-  const Rigid3d local_from_canonical = data.frame.canonical_from_local.Inverse();
-  *ray = Ray(local_from_canonical * origin, local_from_canonical.rotation * direction);
+  *canonical_origin = point + (o - point).dot(direction) * direction;
+  *canonical_direction = direction;
   return true;
 }
 
@@ -258,37 +297,38 @@ ProjectionStatus GenericGridModel::Project(const Eigen::Vector3d& point, Eigen::
   const RayGrid& grid = *data_->grid;
   const int rows = grid.num_rows, cols = grid.num_cols;
   // Coarse search over a strided subset of the nodes, then a full-resolution search around the best one.
-  const auto alignment = [&](int i, int j) {
-    const Ray& r = grid.node(i, j);
-    const Eigen::Vector3d v = point - r.origin;
-    const double n = v.norm() * r.direction.norm();
-    return n > 0.0 ? v.dot(r.direction) / n : -2.0;
-  };
-  const int stride_r = std::max(1, rows / 48), stride_c = std::max(1, cols / 48);
+  const Data& data = *data_;
+  const double* p = point.data();
   int best_i = 0, best_j = 0;
   double best = -std::numeric_limits<double>::infinity();
-  for (const int i : StridedIndices(rows, stride_r)) {
-    for (const int j : StridedIndices(cols, stride_c)) {
-      const double a = alignment(i, j);
-      if (a > best) best = a, best_i = i, best_j = j;
-    }
+  for (size_t k = 0; k < data.coarse_nodes.size(); ++k) {
+    const double* node = data.coarse_nodes[k].data();
+    const double u_norm = node[3] != 0.0 || node[4] != 0.0 || node[5] != 0.0 ? 1.0 : 0.0;
+    const double a = Alignment(node, node + 3, u_norm, p);
+    if (a > best) best = a, best_i = data.coarse_index[k].first, best_j = data.coarse_index[k].second;
   }
+  const int stride_r = data.coarse_stride_r, stride_c = data.coarse_stride_c;
   const int ci = best_i, cj = best_j;
   for (int i = std::max(0, ci - stride_r); i <= std::min(rows - 1, ci + stride_r); ++i) {
     for (int j = std::max(0, cj - stride_c); j <= std::min(cols - 1, cj + stride_c); ++j) {
-      const double a = alignment(i, j);
+      const Ray& r = grid.node(i, j);
+      const double* u = r.direction.data();
+      const double a = Alignment(r.origin.data(), u, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), p);
       if (a > best) best = a, best_i = i, best_j = j;
     }
   }
   if (!(best > -2.0)) return ProjectionStatus::kNotSupported;  // the point coincides with every origin seen
 
-  // Damped Gauss-Newton in grid coordinates on e(g) = unit(X - o(g)) - d(g).
+  // Damped Gauss-Newton in grid coordinates on e(g) = unit(X - o(g)) - d(g), in the canonical frame (where the
+  // grid's rays are interpolated; |e| and the steps do not depend on the frame).
+  const Eigen::Vector3d canonical_point = data.frame.canonical_from_local * point;
   const auto residual = [&](const Eigen::Vector2d& g, Eigen::Vector3d* e) {
-    Ray r;
-    if (!RayAtGrid(g.x(), g.y(), &r)) return false;
-    const Eigen::Vector3d v = point - r.origin;
-    if (!(v.norm() > 0.0)) return false;
-    *e = v.normalized() - r.direction;
+    Eigen::Vector3d o, d;
+    if (!CanonicalRayAtGrid(g.x(), g.y(), &o, &d)) return false;
+    const Eigen::Vector3d v = canonical_point - o;
+    const double n = v.norm();
+    if (!(n > 0.0)) return false;
+    *e = v / n - d;
     return true;
   };
   const Eigen::Vector2d lo(0.0, 0.0), hi(cols - 1, rows - 1);
@@ -333,8 +373,10 @@ ProjectionStatus GenericGridModel::Project(const Eigen::Vector3d& point, Eigen::
     if (!improved || step.norm() < 1e-13) break;
   }
   if (!(e.norm() <= 1e-10)) {
-    Ray r;
-    if (RayAtGrid(g.x(), g.y(), &r) && (point - r.origin).dot(r.direction) <= 0.0) return ProjectionStatus::kBehind;
+    Eigen::Vector3d o, d;
+    if (CanonicalRayAtGrid(g.x(), g.y(), &o, &d) && (canonical_point - o).dot(d) <= 0.0) {
+      return ProjectionStatus::kBehind;
+    }
     const bool on_border = g.x() <= lo.x() || g.y() <= lo.y() || g.x() >= hi.x() || g.y() >= hi.y();
     return on_border ? ProjectionStatus::kOutsideImage : ProjectionStatus::kNotConverged;
   }

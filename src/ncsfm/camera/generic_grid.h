@@ -79,6 +79,8 @@ class GenericGridModel : public CameraModel {
   explicit GenericGridModel(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
   // The interpolated ray at continuous grid coordinates (g = (pixel - origin) / spacing), no domain check.
   bool RayAtGrid(double gx, double gy, Ray* ray) const;
+  // The same ray in the canonical frame of the class: origin and unit direction.
+  bool CanonicalRayAtGrid(double gx, double gy, Eigen::Vector3d* origin, Eigen::Vector3d* direction) const;
 
   std::shared_ptr<const Data> data_;  // immutable, shared by clones
 };
