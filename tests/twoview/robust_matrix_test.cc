@@ -83,6 +83,22 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 //   planar_stereo N=1000 50%: 98 with one run (the default), 99 with two (fresh: 98 -> 99).
 // The default is one run (RefinedRelativePoseOptions: two runs fixed 4 of these 6 failures, made 2 new ones,
 // and double the time), so the "after" figures above apply with num_ransac_runs = 2.
+// The failures of trials 0-99 with one run, taken apart (2026-12-24: refinement from the truth on the true
+// inliers, RefineRelativePoseOnInliers, against the pipeline's result, by MSAC score; and the gold-standard cost
+// with |t| held at f |t_true|, the rest refined from the truth, on the true inliers, in units of sigma^2):
+//   pushbroom N=100 30%: trial 39 has no minimum near the truth: the cost falls from 35.7 at f = 1 (N - 6 = 64
+//     redundant constraints: 32 expected) to 9.3 at f = 1.5 and 2.5 at f = 3, the pose sliding into the valley
+//     above (direction 34 and 55 deg off); trials 25 and 76 have a shallow one near f = 1 (25: 26.5 at f = 1.2,
+//     33.7 at f = 2, then down again: 24.2 at 3, 0.45 at 30), which refinement from RANSAC's pose leaves (76's
+//     found pose scores better than the truth's by MSAC: 27.8 against 33.1 in units of the threshold squared);
+//     trial 55 is recall only (66 of 70 with the pose 0.06 deg off: 4 inliers at 1.08-1.35 thresholds under the
+//     refined pose, 0.63-0.96 under the truth; refinement from the truth keeps 67). A guard on how many
+//     shuffled pairs a pose explains (0.1% for the truth, 2-22% for these valley poses) moves too late: along
+//     the slide (one Ceres step at a time from trial 25's RANSAC pose, pairs of its inliers) it stays at 0 while
+//     the direction error passes 5 deg.
+//   planar_stereo N=100 50%: trials 28 and 72 are search (the truth's basin scores better, 52.0 against 54.2 and
+//     52.4 against 60.4), 98 a wrong pose that scores better (51.03 against 51.12), 64 the truth's own
+//     refinement ending 7.4 deg off in direction (tolerance 5.9) with one outlier in its consensus.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
   const bool n100 = c.num_correspondences == 100, fifty = c.outlier_ratio > 0.4;
