@@ -92,6 +92,49 @@ TEST(SchurComplementPoseInformation, IsTheInverseOfThePoseBlockOfTheFullInverse)
   }
 }
 
+// The point's columns may be scaled without changing what the point absorbs: S depends on range(B_i) only.
+// A point that collapsed onto a ray origin (seen in refinement: x-slit, CovarianceSpread, a correspondence whose
+// point ended 3e-8 from the view-2 origin) has two point columns of size ~1e8; forming B^T B (~1e16) then lost
+// the third direction to rounding, S came out with a negative eigenvalue (-0.03 against 0.3 to 99), and the
+// covariance reported an unobservable direction in a well-posed problem. The scaled blocks must give the same S,
+// and so the same influences.
+TEST(SchurComplementPoseInformation, DependsOnTheRangeOfEachPointBlockOnly) {
+  Random rng(11);
+  constexpr int kPoseSize = 6, kPoints = 15;
+  Eigen::MatrixXd dense;
+  const ceres::CRSMatrix crs = BlockJacobian(kPoseSize, kPoints, &rng, &dense);
+  Eigen::MatrixXd expected;
+  ASSERT_TRUE(SchurComplementPoseInformation(crs, kPoseSize, 4, kPoints, &expected));
+  for (const double scale : {1e4, 1e8, 1e12}) {
+    // Point 0's first two columns scaled by `scale`, its third kept: B -> B diag(scale, scale, 1).
+    ceres::CRSMatrix scaled = crs;
+    for (int row = 0; row < 4; ++row) {
+      for (int k = scaled.rows[row]; k < scaled.rows[row + 1]; ++k) {
+        if (scaled.cols[k] == kPoseSize || scaled.cols[k] == kPoseSize + 1) scaled.values[k] *= scale;
+      }
+    }
+    Eigen::MatrixXd information;
+    ASSERT_TRUE(SchurComplementPoseInformation(scaled, kPoseSize, 4, kPoints, &information));
+    EXPECT_LT((information - expected).norm(), kExactTol * expected.norm()) << "scale " << scale;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information);
+    EXPECT_GT(eig.eigenvalues()(0), 0.0) << "scale " << scale;
+    std::vector<double> residuals(crs.num_rows);
+    for (double& r : residuals) r = rng.Normal(0.0, 1e-3);
+    const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(kPoseSize, 0);
+    std::vector<CorrespondenceInfluence> plain, with_scaled;
+    ASSERT_TRUE(ComputeCorrespondenceInfluences(crs, residuals, kPoseSize, 4, kPoints, expected, none, 1e-3, 1e-12,
+                                                &plain));
+    ASSERT_TRUE(ComputeCorrespondenceInfluences(scaled, residuals, kPoseSize, 4, kPoints, information, none, 1e-3,
+                                                1e-12, &with_scaled));
+    for (int i = 0; i < kPoints; ++i) {
+      EXPECT_EQ(with_scaled[i].dof, plain[i].dof) << "scale " << scale << " block " << i;
+      EXPECT_NEAR(with_scaled[i].leverage, plain[i].leverage, 1e-9) << "scale " << scale << " block " << i;
+      EXPECT_NEAR(with_scaled[i].deletion_chi2, plain[i].deletion_chi2, 1e-7 * (1.0 + plain[i].deletion_chi2))
+          << "scale " << scale << " block " << i;
+    }
+  }
+}
+
 // On a linear least-squares problem with the gold-standard layout the diagnostics are exact: the deletion
 // chi^2 of block i equals its residual (point re-fitted) under the pose solved WITHOUT block i, weighted by
 // the inverse of its predicted covariance sigma^2 (I + G_i S_(i)^-1 G_i^T); the leverages sum to the pose size.
@@ -368,6 +411,9 @@ INSTANTIATE_TEST_SUITE_P(
                       SpreadCase{CameraClass::kAxialFinite, RefineMode::kGoldStandard},
                       SpreadCase{CameraClass::kCentralFinite, RefineMode::kGoldStandard},
                       SpreadCase{CameraClass::kCentralInfinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kAxialInfinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kXSlitFiniteFinite, RefineMode::kGoldStandard},
+                      SpreadCase{CameraClass::kXSlitFiniteInfinite, RefineMode::kGoldStandard},
                       SpreadCase{CameraClass::kNonCentral, RefineMode::kSampson},
                       SpreadCase{CameraClass::kCentralInfinite, RefineMode::kSampson}),
     [](const ::testing::TestParamInfo<SpreadCase>& info) {

@@ -307,6 +307,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(CramerRaoCase{CameraClass::kNonCentral, RefineMode::kGoldStandard},
                       CramerRaoCase{CameraClass::kAxialFinite, RefineMode::kGoldStandard},
                       CramerRaoCase{CameraClass::kCentralFinite, RefineMode::kGoldStandard},
+                      CramerRaoCase{CameraClass::kAxialInfinite, RefineMode::kGoldStandard},
+                      CramerRaoCase{CameraClass::kXSlitFiniteFinite, RefineMode::kGoldStandard},
+                      CramerRaoCase{CameraClass::kXSlitFiniteInfinite, RefineMode::kGoldStandard},
                       CramerRaoCase{CameraClass::kNonCentral, RefineMode::kSampson},
                       CramerRaoCase{CameraClass::kCentralFinite, RefineMode::kSampson}),
     [](const ::testing::TestParamInfo<CramerRaoCase>& info) {
@@ -316,7 +319,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 // 20 % gross outliers (view-2 rays through unrelated points), 1 px noise: least squares is dragged away by
 // degrees, Huber stays within a fraction of a degree, Cauchy within a few times the noise-limited error, and
-// the per-correspondence errors then separate inliers from outliers.
+// the per-correspondence errors then separate inliers from outliers. The deletion test is off: this compares the
+// losses alone (with it, least squares sets aside up to max_num_rejections of the 20 outliers first).
 TEST(RobustRefinement, LossesResistGrossOutliers) {
   constexpr double kLeastSquaresMinErrorDeg = 2.0;
   constexpr double kHuberMaxErrorDeg = 1.0;
@@ -339,6 +343,7 @@ TEST(RobustRefinement, LossesResistGrossOutliers) {
       options.loss = loss;
       options.loss_scale_rad = 2.0 * kOnePixelRad;
       options.compute_covariance = false;
+      options.deletion_test_alpha = 0.0;
       RefineResult result;
       ASSERT_TRUE(RefineRelativePose(options, scene.rays1, scene.rays2, CameraClass::kNonCentral, start, &result).ok());
       const int index = static_cast<int>(loss);

@@ -15,8 +15,8 @@ namespace {
 constexpr double kPointPseudoInverseRcond = 1e-12;
 // A correspondence is testable if every eigenvalue of its leverage matrix H_i is below 1 minus this margin.
 constexpr double kUntestableLeverageMargin = 1e-9;
-// The fast path of ComputeCorrespondenceInfluences takes B^T B's eigenvalues above this times the largest as
-// rank 3 (well above the general path's threshold, so that the two agree wherever the fast path is taken).
+// The fast path of PointResidualComplement takes B^T B's eigenvalues above this times the largest as rank 3 (well
+// above the SVD path's threshold, so that the two agree wherever the fast path is taken).
 constexpr double kFastPathRankRcond = 1e-8;
 
 // Checks that `jacobian` has the layout of SchurComplementPoseInformation; *num_blocks receives the number of
@@ -54,27 +54,37 @@ bool ExtractBlock(const ceres::CRSMatrix& jacobian, int pose_size, int residuals
   return true;
 }
 
-// The common gold-standard block (4 residuals, a point fixed by its two rays: B of rank 3, one residual left):
-// N is the last column of B's Householder Q. Returns false (nothing written) if B is not clearly of rank 3.
-bool FullRankPointFastPath(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                           const Eigen::Ref<const Eigen::VectorXd>& r,
-                           const Eigen::MatrixXd& s_pinv, double sigma_rad, CorrespondenceInfluence* out) {
-  const Eigen::Matrix<double, 4, 3> b4 = b;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(b4.transpose() * b4, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d ev = eig.eigenvalues();
-  if (!(ev(2) > 0.0) || !(ev(0) > kFastPathRankRcond * ev(2))) return false;
-  const Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(b4);
-  const Eigen::Vector4d n = qr.householderQ() * Eigen::Vector4d::UnitW();
-  const Eigen::VectorXd g = a.transpose() * n;
-  const double rho = n.dot(r);
-  const double h = g.dot(s_pinv * g);
-  out->dof = 1;
-  out->leverage = std::clamp(h, 0.0, 1.0);
-  if (!(h < 1.0 - kUntestableLeverageMargin)) return true;
-  out->deletion_chi2 = rho * rho / ((1.0 - h) * sigma_rad * sigma_rad);
-  out->testable = true;
-  return true;
+// N, an orthonormal basis (rows x dof) of the complement of range(B) for a block's point columns B: the
+// residual directions the point cannot absorb, dof = rows - rank(B), rank counting the singular values of B (its
+// columns scaled to unit length) above sqrt(kPointPseudoInverseRcond) times the largest. Computed from B itself, never from B^T B: a point that
+// collapsed onto a ray origin (where that view's angle costs nothing) has |B| ~ 1e8, and B^T B's eigenvalues then
+// lose the small one to rounding. The common gold-standard block (4 x 3, clearly of rank 3: B^T B's eigenvalues
+// within kFastPathRankRcond) takes the last column of B's Householder Q; the others an SVD.
+Eigen::MatrixXd PointResidualComplement(const Eigen::MatrixXd& b_in) {
+  // Columns scaled to unit length first (range(B) is the same), so that the rank does not depend on how the
+  // point's tangent directions are scaled against each other.
+  Eigen::MatrixXd b = b_in;
+  for (int c = 0; c < b.cols(); ++c) {
+    const double norm = b.col(c).norm();
+    if (norm > 0.0) b.col(c) /= norm;
+  }
+  if (b.rows() == 4 && b.cols() == 3) {
+    const Eigen::Matrix<double, 4, 3> b4 = b;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(b4.transpose() * b4, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d ev = eig.eigenvalues();
+    if (ev(2) > 0.0 && ev(0) > kFastPathRankRcond * ev(2)) {
+      const Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(b4);
+      return Eigen::MatrixXd(qr.householderQ() * Eigen::Vector4d::UnitW());
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(b, Eigen::ComputeFullU);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i) {
+    if (sv(0) > 0.0 && sv(i) > std::sqrt(kPointPseudoInverseRcond) * sv(0)) ++rank;
+  }
+  return svd.matrixU().rightCols(b.rows() - rank);
 }
 
 }  // namespace
@@ -89,19 +99,14 @@ bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_s
     if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) {
       return false;  // a block touching another block's point: not the layout described
     }
-    s.noalias() += a.transpose() * a;
-    if (num_points == 0) continue;
-    const Eigen::Matrix3d btb = b.transpose() * b;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(btb);
-    const double max_eig = eig.eigenvalues()(2);
-    if (!(max_eig > 0.0)) continue;
-    Eigen::Vector3d inv = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      if (eig.eigenvalues()(i) > kPointPseudoInverseRcond * max_eig) inv(i) = 1.0 / eig.eigenvalues()(i);
+    if (num_points == 0) {
+      s.noalias() += a.transpose() * a;
+      continue;
     }
-    const Eigen::MatrixXd atb = a.transpose() * b;                    // pose_size x 3
-    const Eigen::MatrixXd w = atb * eig.eigenvectors();               // pose_size x 3
-    s.noalias() -= w * inv.asDiagonal() * w.transpose();
+    // A_i^T A_i - A_i^T B_i (B_i^T B_i)^+ B_i^T A_i = G^T G with G = N^T A_i: positive semi-definite by
+    // construction, where subtracting the point's part could leave a negative eigenvalue.
+    const Eigen::MatrixXd g = PointResidualComplement(b).transpose() * a;
+    s.noalias() += g.transpose() * g;
   }
   *information = 0.5 * (s + s.transpose());
   return true;
@@ -140,26 +145,25 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
     if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) return false;
     const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + block * residuals_per_block, residuals_per_block);
     CorrespondenceInfluence& out = (*influences)[block];
-    if (num_points > 0 && residuals_per_block == 4 && FullRankPointFastPath(a, b, r, s_pinv, sigma_rad, &out)) {
-      continue;
-    }
-    // N: orthonormal basis of the complement of range(B) (the left singular vectors beyond its rank).
-    Eigen::MatrixXd n = Eigen::MatrixXd::Identity(residuals_per_block, residuals_per_block);
-    int rank = 0;
-    if (num_points > 0) {
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(b, Eigen::ComputeFullU);
-      const Eigen::VectorXd& sv = svd.singularValues();
-      for (int i = 0; i < sv.size(); ++i) {
-        if (sv(i) > std::sqrt(kPointPseudoInverseRcond) * sv(0)) ++rank;
-      }
-      n = svd.matrixU();
-    }
-    const int dof = residuals_per_block - rank;
+    // N: orthonormal basis of the complement of range(B) (the identity without points).
+    const Eigen::MatrixXd n = num_points > 0 ? PointResidualComplement(b)
+                                             : Eigen::MatrixXd(Eigen::MatrixXd::Identity(residuals_per_block,
+                                                                                         residuals_per_block));
+    const int dof = static_cast<int>(n.cols());
     out.dof = dof;
     if (dof == 0) continue;
-    const Eigen::MatrixXd nn = n.rightCols(dof);
-    const Eigen::MatrixXd g = nn.transpose() * a;  // dof x pose_size
-    const Eigen::VectorXd rho = nn.transpose() * r;
+    if (dof == 1) {  // the common gold-standard block: a point fixed by its two rays, one residual left
+      const Eigen::VectorXd g = a.transpose() * n.col(0);
+      const double rho = n.col(0).dot(r);
+      const double h = g.dot(s_pinv * g);
+      out.leverage = std::clamp(h, 0.0, 1.0);
+      if (!(h < 1.0 - kUntestableLeverageMargin)) continue;
+      out.deletion_chi2 = rho * rho / ((1.0 - h) * sigma_rad * sigma_rad);
+      out.testable = true;
+      continue;
+    }
+    const Eigen::MatrixXd g = n.transpose() * a;  // dof x pose_size
+    const Eigen::VectorXd rho = n.transpose() * r;
     const Eigen::MatrixXd h = g * s_pinv * g.transpose();
     out.leverage = std::clamp(h.trace(), 0.0, 1.0);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> h_eig(Eigen::MatrixXd(0.5 * (h + h.transpose())));

@@ -33,8 +33,12 @@ struct PoseCovariance {
 // where A_i (pose columns) and B_i (point i's 3 columns) are the rows of residual block i. The jacobian's
 // columns are [pose tangent (pose_size); point 0 (3); point 1 (3); ...] and its rows residual block after
 // residual block (residuals_per_block rows each), block i involving point i; num_points = 0 means a
-// pose-only problem (S = J^T J). (B_i^T B_i)^+ drops eigenvalues below 1e-12 of its largest (a point whose
-// position the data do not fix carries no information on the pose). The cost is linear in the number of blocks.
+// pose-only problem (S = J^T J). (B_i^T B_i)^+ drops the directions where B_i's singular values are below 1e-6
+// of its largest (a point whose position the data do not fix carries no information on the pose). Computed as
+// S = sum_i G_i^T G_i, G_i = N_i^T A_i, with N_i an orthonormal basis of the complement of range(B_i) found from
+// B_i itself (QR or SVD): equal in exact arithmetic, positive semi-definite always, and exact to rounding also
+// where B_i is huge (a point collapsed onto a ray origin), where forming B_i^T B_i is not.
+// The cost is linear in the number of blocks.
 // Returns false (and leaves *information untouched) if the layout does not match the matrix.
 bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
                                     int num_points, Eigen::MatrixXd* information);
