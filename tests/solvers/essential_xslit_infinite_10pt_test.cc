@@ -70,6 +70,24 @@ TEST(EssentialXSlitInfinite10pt, LiftAndMatrixMatchSturmsForm) {
   }
 }
 
+// The written-out unknowns of arbitrary blocks (not only e = -[t]x R, r = R: the pose extraction evaluates
+// the basis columns (0, R) and (-[e_k]x R, 0)) equal those read off the assembled matrix.
+TEST(EssentialXSlitInfinite10pt, UnknownsFromBlocksMatchTheAssembledMatrix) {
+  Random rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::Matrix3d e, r;
+    for (int k = 0; k < 9; ++k) e(k / 3, k % 3) = rng.Normal();
+    for (int k = 0; k < 9; ++k) r(k / 3, k % 3) = rng.Normal();
+    XSlitFiniteInfiniteParameters p;
+    p.w1 = rng.Normal();
+    p.w2 = trial % 5 == 0 ? 0.0 : rng.Normal();
+    const XSlitFiniteInfiniteUnknowns direct = XSlitFiniteInfiniteUnknownsFromBlocks(e, r, p);
+    const XSlitFiniteInfiniteUnknowns assembled =
+        XSlitFiniteInfiniteUnknownsFromMatrix(XSlitFiniteInfiniteEssentialFromBlocks(e, r, p));
+    EXPECT_LT((direct - assembled).norm(), 1e-14 * (1.0 + assembled.norm())) << "trial " << trial;
+  }
+}
+
 // With different W in the two views: view 2's M on the left, view 1's on the right.
 TEST(EssentialXSlitInfinite10pt, MatrixIsTheLiftedGeneralizedEssential) {
   Random rng(2);

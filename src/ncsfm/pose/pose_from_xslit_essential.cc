@@ -10,6 +10,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 
 #include "ncsfm/geometry/skew.h"
 #include "ncsfm/solvers/essential_xslit_13pt.h"
@@ -44,7 +45,7 @@ Vector ThetaFiniteInfinite(const Eigen::Matrix3d& e, const Eigen::Matrix3d& r, c
   XSlitFiniteInfiniteParameters params;
   params.w1 = p(0);
   params.w2 = p(1);
-  return XSlitFiniteInfiniteUnknownsFromMatrix(XSlitFiniteInfiniteEssentialFromBlocks(e, r, params));
+  return XSlitFiniteInfiniteUnknownsFromBlocks(e, r, params);
 }
 
 struct Model {
@@ -66,6 +67,64 @@ struct State {
 double Residual(const Model& model, const Vector& theta_hat, const State& s) {
   return (s.lambda * model.theta(-Skew(s.translation) * s.rotation, s.rotation, s.parameters) - theta_hat).norm();
 }
+
+// Least squares y ~ B c on a basis of full column rank by modified Gram-Schmidt: B = Q R, the residual of y
+// projected out one column at a time (Björck: backward stable, as Householder QR). Several times faster than
+// Eigen's Householder QR at these sizes (11-14 x 4-8 with dynamic shape), which took most of the pose
+// extraction's time. A basis that is numerically rank-deficient falls back to Householder QR.
+class BasisQr {
+ public:
+  explicit BasisQr(const Matrix& b) : q_(b), r_(Matrix::Zero(b.cols(), b.cols())) {
+    constexpr double kRankTolerance = 1e-12;
+    double max_norm = 0.0;
+    for (int k = 0; k < b.cols(); ++k) max_norm = std::max(max_norm, b.col(k).norm());
+    for (int k = 0; k < q_.cols() && full_rank_; ++k) {
+      const double norm = q_.col(k).norm();
+      if (!(norm > kRankTolerance * max_norm)) {
+        full_rank_ = false;
+        break;
+      }
+      r_(k, k) = norm;
+      q_.col(k) /= norm;
+      for (int j = k + 1; j < q_.cols(); ++j) {
+        r_(k, j) = q_.col(k).dot(q_.col(j));
+        q_.col(j) -= r_(k, j) * q_.col(k);
+      }
+    }
+    if (!full_rank_) householder_ = b.householderQr();
+    b_ = &b;
+  }
+
+  // The coefficients c of the best fit B c to y and the residual y - B c.
+  Vector Solve(const Vector& y, Vector* residual) const {
+    if (!full_rank_) {
+      const Vector c = householder_.solve(y);
+      *residual = y - *b_ * c;
+      return c;
+    }
+    Vector z(q_.cols());
+    *residual = y;
+    for (int k = 0; k < q_.cols(); ++k) {
+      z(k) = q_.col(k).dot(*residual);
+      *residual -= z(k) * q_.col(k);
+    }
+    return r_.topLeftCorner(q_.cols(), q_.cols()).triangularView<Eigen::Upper>().solve(z);
+  }
+
+  // v - B B^+ v.
+  Vector ProjectOut(const Vector& v) const {
+    Vector residual;
+    Solve(v, &residual);
+    return residual;
+  }
+
+ private:
+  Matrix q_;
+  Matrix r_;
+  bool full_rank_ = true;
+  Eigen::HouseholderQR<Matrix> householder_;
+  const Matrix* b_ = nullptr;
+};
 
 // Variable projection. For a fixed rotation R (and fixed p where p is nonlinear) the prediction is linear:
 //   lambda theta(-[t]x R, R; p) = B(R, p) c,   c = (lambda, lambda t [, lambda p]),
@@ -99,11 +158,7 @@ class Projection {
   }
 
   // The best linear coefficients and the residual theta_hat - B c at (R, p).
-  Vector Solve(const Matrix& b, Vector* residual) const {
-    const Vector c = b.householderQr().solve(theta_hat_);
-    *residual = theta_hat_ - b * c;
-    return c;
-  }
+  Vector Solve(const Matrix& b, Vector* residual) const { return BasisQr(b).Solve(theta_hat_, residual); }
 
   // The full state from R, p and the linear coefficients.
   State ToState(const Eigen::Matrix3d& r, const Vector& p, const Vector& c) const {
@@ -150,8 +205,8 @@ State Refine(const Projection& projection, const Eigen::Matrix3d& r0, const Vect
   double cost = residual.squaredNorm();
   double damping = kInitialDamping, growth = 2.0;
   for (int iteration = 0; iteration < max_iterations && cost > 0.0; ++iteration) {
-    const auto qr = b.householderQr();
-    auto project_out = [&](const Vector& v) -> Vector { return v - b * qr.solve(v); };
+    const BasisQr qr(b);
+    auto project_out = [&](const Vector& v) -> Vector { return qr.ProjectOut(v); };
     Matrix jacobian(residual.size(), n);
     for (int k = 0; k < 3; ++k) {
       jacobian.col(k) = -project_out(projection.Basis(r * Skew(Eigen::Vector3d::Unit(k)), p) * c);

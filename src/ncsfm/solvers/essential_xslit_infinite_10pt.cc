@@ -128,6 +128,15 @@ XSlitFiniteInfiniteUnknowns XSlitFiniteInfiniteUnknownsFromMatrix(const Eigen::M
   return internal::UnknownsFromMatrix<4, kXSlitFiniteInfiniteNumUnknowns>(e, kUnknownIndex);
 }
 
+XSlitFiniteInfiniteUnknowns XSlitFiniteInfiniteUnknownsFromBlocks(const Eigen::Matrix3d& e, const Eigen::Matrix3d& r,
+                                                                 const XSlitFiniteInfiniteParameters& p) {
+  XSlitFiniteInfiniteUnknowns theta;
+  theta << e(0, 0), e(0, 1) + p.w1 * e(0, 2), e(1, 0) + p.w2 * e(2, 0),
+      e(1, 1) + p.w1 * e(1, 2) + p.w2 * (e(2, 1) + p.w1 * e(2, 2)), r(0, 0), r(0, 1), r(1, 0) + p.w2 * r(2, 0),
+      r(1, 1) + p.w2 * r(2, 1), r(0, 1) + p.w1 * r(0, 2), r(1, 0), r(1, 1) + p.w1 * r(1, 2);
+  return theta;
+}
+
 Eigen::Matrix4d XSlitFiniteInfiniteMatrixFromUnknowns(const XSlitFiniteInfiniteUnknowns& theta) {
   return internal::MatrixFromUnknowns<4, kXSlitFiniteInfiniteNumUnknowns>(theta, kUnknownIndex);
 }

@@ -52,6 +52,12 @@ Eigen::Matrix4d XSlitFiniteInfiniteEssentialFromPose(const Rigid3d& cam2_from_ca
 // The two copies of R11 are averaged.
 XSlitFiniteInfiniteUnknowns XSlitFiniteInfiniteUnknownsFromMatrix(const Eigen::Matrix4d& e);
 Eigen::Matrix4d XSlitFiniteInfiniteMatrixFromUnknowns(const XSlitFiniteInfiniteUnknowns& theta);
+// XSlitFiniteInfiniteUnknownsFromMatrix(XSlitFiniteInfiniteEssentialFromBlocks(e, r, parameters)) written out
+// (equal to rounding; the pose extraction evaluates it for every start and step):
+//   theta = (e11, e12 + W1 e13, e21 + W2 e31, e22 + W1 e23 + W2 (e32 + W1 e33),
+//            r11, r12, r21 + W2 r31, r22 + W2 r32, r12 + W1 r13, r21, r22 + W1 r23).
+XSlitFiniteInfiniteUnknowns XSlitFiniteInfiniteUnknownsFromBlocks(const Eigen::Matrix3d& e, const Eigen::Matrix3d& r,
+                                                                 const XSlitFiniteInfiniteParameters& parameters);
 
 // What the solver saw. On failure `status` says why and the other fields are filled as far as computed.
 struct EssentialXSlitInfinite10ptDiagnostics {
