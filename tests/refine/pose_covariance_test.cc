@@ -11,6 +11,7 @@
 #include <ceres/sphere_manifold.h>
 #include <gtest/gtest.h>
 
+#include "ncsfm/pose/relative_pose_candidate.h"
 #include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/manifolds.h"
 #include "ncsfm/refine/refine_relative_pose.h"
@@ -468,6 +469,97 @@ TEST(UnobservablePoseDirections, AreNullMotionsOfTheNoiselessProblem) {
     for (int j = static_cast<int>(u.cols()); j < 6; ++j) {
       EXPECT_GT(max_residual(q.col(j)), 1e-2 * kStep) << CameraClassName(c) << " complement " << j;
     }
+  }
+}
+
+// A pushbroom (x-slit finite + infinite) in its canonical frame: slit the z axis, every ray direction
+// perpendicular to n = unit(0, -W, 1). The ray of point X leaves the slit at height (n . X) / n_z.
+Ray PushbroomRay(const Eigen::Vector3d& n, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d origin(0.0, 0.0, n.dot(x) / n.z());
+  return Ray(origin, (x - origin).normalized());
+}
+
+struct PushbroomPair {
+  std::vector<Ray> rays1, rays2;
+};
+
+PushbroomPair MakePushbroomPair(const Eigen::Vector3d& n, const Rigid3d& cam2_from_cam1, int num_points, Random* rng) {
+  PushbroomPair p;
+  for (int i = 0; i < num_points; ++i) {
+    const Eigen::Vector3d direction = rng->UnitVector3();  // one draw per statement
+    const Eigen::Vector3d x = rng->Uniform(4.0, 9.0) * direction;
+    p.rays1.push_back(PushbroomRay(n, x));
+    p.rays2.push_back(PushbroomRay(n, cam2_from_cam1 * x));
+  }
+  return p;
+}
+
+// Pushbroom with R n = n (the planes of the two views' ray directions in coincidence): the rotation about n
+// and the translation perpendicular to it are null motions of every ray pair, the other three are not; at a
+// pose 0.01 rad away from coincidence nothing is reported.
+TEST(UnobservablePoseDirections, PushbroomWithCoincidentPlanesLosesTheInPlaneMotion) {
+  constexpr double kStep = 1e-6;
+  Random rng(9);
+  const Eigen::Vector3d n = Eigen::Vector3d(0.0, 0.7, 1.0).normalized();  // W = -0.7
+  const Rigid3d degenerate(Eigen::AngleAxisd(0.6, n).toRotationMatrix(), Eigen::Vector3d(0.8, -0.3, 0.4));
+  const PushbroomPair pair = MakePushbroomPair(n, degenerate, 30, &rng);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const Eigen::MatrixXd u = UnobservablePoseDirections(CameraClass::kXSlitFiniteInfinite, degenerate, zero, zero, n, n);
+  ASSERT_EQ(u.cols(), 3);
+  EXPECT_LT((u.transpose() * u - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  auto max_residual = [&](const Eigen::Matrix<double, 6, 1>& motion) {
+    const Eigen::Vector3d w = kStep * motion.head<3>();
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitX()).toRotationMatrix() *
+        degenerate.rotation;
+    const Eigen::Quaterniond q(r);
+    const Eigen::Vector3d t = degenerate.translation + kStep * motion.tail<3>();
+    const double pose[7] = {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
+    double worst = 0.0;
+    for (size_t i = 0; i < pair.rays1.size(); ++i) {
+      std::unique_ptr<ceres::CostFunction> f(SampsonAngularError::Create(pair.rays1[i], pair.rays2[i]));
+      const double* params[1] = {pose};
+      double residual;
+      EXPECT_TRUE(f->Evaluate(params, &residual, nullptr));
+      worst = std::max(worst, std::abs(residual));
+    }
+    return worst;
+  };
+  for (int j = 0; j < 3; ++j) EXPECT_LT(max_residual(u.col(j)), 1e-3 * kStep) << "direction " << j;
+  const Eigen::MatrixXd q = Eigen::JacobiSVD<Eigen::MatrixXd>(u, Eigen::ComputeFullU).matrixU();
+  for (int j = 3; j < 6; ++j) EXPECT_GT(max_residual(q.col(j)), 1e-2 * kStep) << "complement " << j;
+  // Off coincidence (R n tilted by 0.01 rad) the pose is observable; the planes' normals may be given either way.
+  const Rigid3d tilted(Eigen::AngleAxisd(0.01, n.unitOrthogonal()).toRotationMatrix() * degenerate.rotation,
+                       degenerate.translation);
+  EXPECT_EQ(UnobservablePoseDirections(CameraClass::kXSlitFiniteInfinite, tilted, zero, zero, n, n).cols(), 0);
+  EXPECT_EQ(UnobservablePoseDirections(CameraClass::kXSlitFiniteInfinite, degenerate, zero, zero, n, -n).cols(), 3);
+  EXPECT_TRUE(XSlitInfinitePlanesCoincide(degenerate, n, n));
+  EXPECT_FALSE(XSlitInfinitePlanesCoincide(tilted, n, n));
+  // Other classes are not affected by the normals passed.
+  EXPECT_EQ(UnobservablePoseDirections(CameraClass::kXSlitFiniteFinite, degenerate, zero, zero, n, n).cols(), 0);
+}
+
+// Refinement of a pushbroom pair at the coincident-planes pose reports the lost motion (flags and covariance),
+// and the covariance of a pair off coincidence has all six directions.
+TEST(RefineCovariance, PushbroomWithCoincidentPlanesReportsTheLostMotion) {
+  Random rng(10);
+  const Eigen::Vector3d n = Eigen::Vector3d(0.0, 0.7, 1.0).normalized();
+  const Rigid3d degenerate(Eigen::AngleAxisd(0.6, n).toRotationMatrix(), Eigen::Vector3d(0.8, -0.3, 0.4));
+  const Rigid3d generic(Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 0.2, 0.3).normalized()).toRotationMatrix(),
+                        Eigen::Vector3d(0.8, -0.3, 0.4));
+  RefineOptions options;
+  options.noise_sigma_rad = kOnePixelRad;  // noiseless data: the covariance at the given noise level
+  for (const Rigid3d* pose : {&degenerate, &generic}) {
+    const PushbroomPair pair = MakePushbroomPair(n, *pose, 40, &rng);
+    RefineResult result;
+    ASSERT_TRUE(RefineRelativePose(options, pair.rays1, pair.rays2, CameraClass::kXSlitFiniteInfinite, *pose, &result)
+                    .ok());
+    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
+    const bool coincident = pose == &degenerate;
+    const unsigned lost = kRotationAboutInfiniteAxis | kTranslationTransverse;
+    EXPECT_EQ(result.unobservable, coincident ? lost : 0u);
+    EXPECT_EQ(result.covariance.num_observable, coincident ? 3 : 6);
+    EXPECT_EQ(result.covariance.unobservable_directions.cols(), coincident ? 3 : 0);
   }
 }
 

@@ -210,7 +210,22 @@ Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid
     u.block<3, 1>(3, 2) = n_par;
     return u;
   }
+  if (camera_class == CameraClass::kXSlitFiniteInfinite && XSlitInfinitePlanesCoincide(cam2_from_cam1, d1, d2)) {
+    const Eigen::Vector3d n = d2.normalized();
+    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(6, 3);
+    m.block<3, 1>(0, 0) = n;
+    m.block<3, 1>(3, 1) = u;
+    m.block<3, 1>(3, 2) = v;
+    return m;
+  }
   return Eigen::MatrixXd::Zero(6, 0);
+}
+
+bool XSlitInfinitePlanesCoincide(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2) {
+  if (!(n1.squaredNorm() > 0.0) || !(n2.squaredNorm() > 0.0)) return false;
+  const double angle = AngleBetweenVectors(cam2_from_cam1.rotation * n1, n2);
+  return std::min(angle, M_PI - angle) < kPushbroomCoincidentPlanesRad;
 }
 
 bool PoseCovarianceFromInformation(const Eigen::Matrix<double, 6, 6>& information, const Eigen::MatrixXd& unobservable,

@@ -87,6 +87,15 @@ double ChiSquareSurvival(double x, int dof);
 //   central-finite: the scale, (0, b / |b|) with b = R c1 + t - c2 the baseline (c_i: centre of view i);
 //   central-infinite (d_i: the common ray direction of view i): beta, (n_perp, 0); t3, (0, d2); t_par, (0, n_par),
 //     with n_par = unit((I - d2 d2^T) R d1) and n_perp = d2 x n_par (beta changes R by a rotation about n_perp);
+//   x-slit finite + infinite (pushbroom; d_i: the unit normal n_i of the plane view i's ray directions are
+//     parallel to): none, except at a pose that brings the two planes into coincidence, R n1 = +-n2 (within
+//     kPushbroomCoincidentPlanesRad; XSlitInfinitePlanesCoincide). There every ray of both views is parallel to
+//     one plane, two such rays meet iff they are at the same height along n2, and each correspondence only
+//     says n2 . t = h2 - h1: the rotation about n2, (n2, 0), and the translation in the plane, (0, u), (0, v)
+//     (u, v an orthonormal basis of n2's complement), are lost (like the axial-infinite camera with the same
+//     infinite axis, MATH.md §5). Gold-standard refinement of data near that pose can slide into it with |t|
+//     growing without bound, every correspondence fitted ever better (points far away): these directions
+//     then say that the translation found there is not determined;
 //   other classes: none (6 x 0).
 // Each is an exact first-order null motion of the noiseless problem. (For cf and ci the data fix the other
 // components in every frame: MATH.md's t_perp, defined in canonical frames, is a function of alpha, gamma and
@@ -94,6 +103,11 @@ double ChiSquareSurvival(double x, int dof);
 Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid3d& cam2_from_cam1,
                                            const Eigen::Vector3d& c1, const Eigen::Vector3d& c2,
                                            const Eigen::Vector3d& d1, const Eigen::Vector3d& d2);
+
+// Pushbroom (x-slit finite + infinite): whether R n1 = +-n2 within kPushbroomCoincidentPlanesRad, n_i the normal
+// of the plane of view i's ray directions (see UnobservablePoseDirections).
+inline constexpr double kPushbroomCoincidentPlanesRad = 1e-4;
+bool XSlitInfinitePlanesCoincide(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2);
 
 // The covariance from the 6 x 6 pose information S (in the pose coordinates above, points eliminated) and the
 // unobservable motions U (6 x u, orthonormal, e.g. UnobservablePoseDirections):

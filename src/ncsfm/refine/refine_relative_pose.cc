@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <ceres/loss_function.h>
 #include <ceres/ordered_groups.h>
 #include <ceres/problem.h>
@@ -19,6 +20,7 @@
 #include "ncsfm/pose/relative_pose_candidate.h"
 #include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/manifolds.h"
+#include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
 namespace {
@@ -66,6 +68,18 @@ bool CommonDirection(const std::vector<Ray>& rays, double max_spread_rad, Eigen:
   }
   *direction = d;
   return true;
+}
+
+// The unit normal of the plane the rays' directions are closest to (least squares: the eigenvector of the
+// smallest eigenvalue of sum d d^T over the unit directions); zero if there are no rays.
+Eigen::Vector3d DirectionPlaneNormal(const std::vector<Ray>& rays) {
+  if (rays.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Ray& r : rays) {
+    const Eigen::Vector3d d = r.direction.normalized();
+    scatter += d * d.transpose();
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
 }
 
 unsigned UnobservableFlags(CameraClass camera_class) {
@@ -212,6 +226,8 @@ Status ValidateInput(const RefineOptions& options, const std::vector<Ray>& rays1
 // Other classes: c_i = 0. Central-infinite: d_i, the common ray direction of view i.
 struct WorkingFrames {
   Eigen::Vector3d c1 = Eigen::Vector3d::Zero(), c2 = Eigen::Vector3d::Zero();
+  // Central-infinite: the common ray direction of each view; x-slit finite + infinite: the normal of the plane
+  // of its ray directions (UnobservablePoseDirections).
   Eigen::Vector3d d1 = Eigen::Vector3d::UnitZ(), d2 = Eigen::Vector3d::UnitZ();
   std::vector<Ray> rays1, rays2;
   Rigid3d initial;  // X'2 = R X'1 + t',  t' = R c1 + t - c2
@@ -239,6 +255,10 @@ Status MakeWorkingFrames(const std::vector<Ray>& rays1, const std::vector<Ray>& 
   if (camera_class == CameraClass::kCentralFinite && !(f.initial.translation.norm() > 0.0)) {
     return Status(StatusCode::kInvalidArgument,
                   "central-finite: the initial baseline R c1 + t - c2 is zero (its norm fixes the unobservable scale)");
+  }
+  if (camera_class == CameraClass::kXSlitFiniteInfinite) {
+    f.d1 = DirectionPlaneNormal(rays1);
+    f.d2 = DirectionPlaneNormal(rays2);
   }
   if (camera_class == CameraClass::kCentralInfinite) {
     if (!CommonDirection(rays1, kCentralInfiniteMaxSpreadRad, &f.d1) ||
@@ -496,6 +516,10 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   // Back from the working frames: t = t' - R c1 + c2; X'1 = L x / w -> (x, w / L) -> X1 = X'1 + c1.
   const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose).normalized().toRotationMatrix();
   out.cam2_from_cam1 = Rigid3d(r, Eigen::Map<const Eigen::Vector3d>(pose + 4) - r * frames.c1 + frames.c2);
+  if (camera_class == CameraClass::kXSlitFiniteInfinite &&
+      XSlitInfinitePlanesCoincide(out.cam2_from_cam1, frames.d1, frames.d2)) {
+    out.unobservable |= kRotationAboutInfiniteAxis | kTranslationTransverse;  // see UnobservablePoseDirections
+  }
   if (gold && !out.rejected.empty()) {
     // Rejected correspondences: the midpoint of their rays under the refined pose (working frames).
     std::vector<Ray> r1, r2;

@@ -110,7 +110,12 @@ struct RefineResult {
   bool converged = false;              // Ceres reported CONVERGENCE
   std::string termination_type;        // ceres::TerminationTypeToString
   std::string message;                 // Ceres' summary message
-  unsigned unobservable = 0;           // UnobservableComponent flags of the class (pose/relative_pose_candidate.h)
+  // UnobservableComponent flags (pose/relative_pose_candidate.h): those of the class, plus, for a pushbroom
+  // (x-slit finite + infinite) refined into R n1 = +-n2 (the planes of the two views' ray directions in
+  // coincidence, pose_covariance.h: UnobservablePoseDirections), kRotationAboutInfiniteAxis |
+  // kTranslationTransverse: the rotation about n2 and the translation perpendicular to it are then not
+  // determined (the covariance excludes them), whatever |t| the refinement ended at.
+  unsigned unobservable = 0;
   // Covariance of the refined pose (pose_covariance.h: [omega, a left rotation in the view-2 frame; dt]), zero
   // along the unobservable motions it lists (the scale for central-finite, beta, t3, t_par for central-infinite);
   // has_covariance is false if it was not requested or could not be computed (covariance_message says why).
