@@ -91,15 +91,17 @@ class BasisQr {
         q_.col(j) -= r_(k, j) * q_.col(k);
       }
     }
-    if (!full_rank_) householder_ = b.householderQr();
-    b_ = &b;
+    if (!full_rank_) {
+      b_ = b;
+      householder_ = b.householderQr();
+    }
   }
 
   // The coefficients c of the best fit B c to y and the residual y - B c.
   Vector Solve(const Vector& y, Vector* residual) const {
     if (!full_rank_) {
       const Vector c = householder_.solve(y);
-      *residual = y - *b_ * c;
+      *residual = y - b_ * c;
       return c;
     }
     Vector z(q_.cols());
@@ -122,8 +124,8 @@ class BasisQr {
   Matrix q_;
   Matrix r_;
   bool full_rank_ = true;
+  Matrix b_;  // the basis and its Householder QR, kept for a rank-deficient basis only
   Eigen::HouseholderQR<Matrix> householder_;
-  const Matrix* b_ = nullptr;
 };
 
 // Variable projection. For a fixed rotation R (and fixed p where p is nonlinear) the prediction is linear:
