@@ -8,6 +8,7 @@
 // 15% of 6).
 // (pose_covariance_test.cc has the same checks on the simpler classes, and NearlyCentralCameraHasAWeakScale the
 // emulated small camera against a 0.5 m rig.)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -57,6 +58,46 @@ MirrorScene MakeMirrorScene(uint64_t seed) {
   return scene;
 }
 
+// Refinement (default options) of `trials` noisy copies of the scene (1 px per axis), each from the truth moved
+// by 0.5 deg and 2% of |t|; the statistics of the refined poses against the truth and of their covariances.
+struct NoisyTrials {
+  double reported_scale_std = 0.0;  // sqrt of the mean reported variance of t along t_hat
+  double rms_scale_error = 0.0;     // of t . t_hat - |t|
+  double mean_nse = 0.0;            // of e^T Sigma^-1 e, e = PoseError
+  double rms_rotation = 0.0, rms_translation = 0.0;
+  int min_num_observable = 6;
+};
+
+void RefineNoisyTrials(const MirrorScene& scene, int trials, uint64_t rng_seed, NoisyTrials* out) {
+  const double t_norm = scene.truth.translation.norm();
+  const Eigen::Vector3d t_hat = scene.truth.translation / t_norm;
+  Random rng(rng_seed);
+  double sum_scale_var = 0.0, sum_scale_sq = 0.0, sum_nse = 0.0, sum_rotation_sq = 0.0, sum_translation_sq = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const std::vector<Ray> rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
+    const std::vector<Ray> rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
+    const Rigid3d start = PerturbPose(scene.truth, 0.5 * kDegToRad, 0.02, &rng);
+    RefineResult result;
+    const Status status = RefineRelativePose(RefineOptions(), rays1, rays2, scene.camera_class, start, &result);
+    ASSERT_TRUE(status.ok()) << "trial " << trial << ": " << status.message();
+    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
+    const Eigen::Matrix<double, 6, 6>& cov = result.covariance.covariance;
+    out->min_num_observable = std::min(out->min_num_observable, result.covariance.num_observable);
+    sum_scale_var += t_hat.dot(cov.bottomRightCorner<3, 3>() * t_hat);
+    const double scale_error = result.cam2_from_cam1.translation.dot(t_hat) - t_norm;
+    sum_scale_sq += scale_error * scale_error;
+    const Eigen::Matrix<double, 6, 1> e = PoseError(result.cam2_from_cam1, scene.truth);
+    sum_nse += e.dot(cov.ldlt().solve(e));
+    sum_rotation_sq += e.head<3>().squaredNorm();
+    sum_translation_sq += e.tail<3>().squaredNorm();
+  }
+  out->reported_scale_std = std::sqrt(sum_scale_var / trials);
+  out->rms_scale_error = std::sqrt(sum_scale_sq / trials);
+  out->mean_nse = sum_nse / trials;
+  out->rms_rotation = std::sqrt(sum_rotation_sq / trials);
+  out->rms_translation = std::sqrt(sum_translation_sq / trials);
+}
+
 // Seed 9's mirror world is the issue's case: the bound on |t| is 0.13 |t| (|t| = 0.58 m), the reported
 // standard deviation 0.14 |t| (measured over these 1000 trials; RMS errors 2% (rotation) and 5% (translation)
 // above the bound, mean normalised squared error 6.48). Most seeds give 3-10%: the bound depends on
@@ -82,33 +123,12 @@ TEST(RefineCovarianceMirror, ReportsTheWeakScaleOfANearlyCentralCatadioptricCame
                   .ok());
   ASSERT_TRUE(crb_result.has_covariance);
   const Eigen::Matrix<double, 6, 6>& crb = crb_result.covariance.covariance;
-  Random rng(5);
-  double sum_scale_var = 0.0, sum_scale_sq = 0.0, sum_nse = 0.0, sum_rotation_sq = 0.0, sum_translation_sq = 0.0;
-  int refined = 0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    const std::vector<Ray> rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
-    const std::vector<Ray> rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
-    const Rigid3d start = PerturbPose(scene.truth, 0.5 * kDegToRad, 0.02, &rng);
-    RefineResult result;
-    const Status status = RefineRelativePose(RefineOptions(), rays1, rays2, scene.camera_class, start, &result);
-    ASSERT_TRUE(status.ok()) << "trial " << trial << ": " << status.message();
-    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
-    const Eigen::Matrix<double, 6, 6>& cov = result.covariance.covariance;
-    ASSERT_EQ(result.covariance.num_observable, 6);
-    sum_scale_var += t_hat.dot(cov.bottomRightCorner<3, 3>() * t_hat);
-    const double scale_error = result.cam2_from_cam1.translation.dot(t_hat) - t_norm;
-    sum_scale_sq += scale_error * scale_error;
-    const Eigen::Matrix<double, 6, 1> e = PoseError(result.cam2_from_cam1, scene.truth);
-    sum_nse += e.dot(cov.ldlt().solve(e));
-    sum_rotation_sq += e.head<3>().squaredNorm();
-    sum_translation_sq += e.tail<3>().squaredNorm();
-    ++refined;
-  }
-  const double reported_std = std::sqrt(sum_scale_var / refined);
-  const double rms_scale_error = std::sqrt(sum_scale_sq / refined);
-  const double mean_nse = sum_nse / refined;
-  const double rms_rotation = std::sqrt(sum_rotation_sq / refined);
-  const double rms_translation = std::sqrt(sum_translation_sq / refined);
+  NoisyTrials r;
+  RefineNoisyTrials(scene, kTrials, 5, &r);
+  if (HasFatalFailure()) return;
+  ASSERT_EQ(r.min_num_observable, 6);
+  const double reported_std = r.reported_scale_std, rms_scale_error = r.rms_scale_error, mean_nse = r.mean_nse;
+  const double rms_rotation = r.rms_rotation, rms_translation = r.rms_translation;
   const double crb_rotation = std::sqrt(crb.topLeftCorner<3, 3>().trace());
   const double crb_translation = std::sqrt(crb.bottomRightCorner<3, 3>().trace());
   const double crb_scale = std::sqrt(t_hat.dot(crb.bottomRightCorner<3, 3>() * t_hat));
@@ -117,7 +137,7 @@ TEST(RefineCovarianceMirror, ReportsTheWeakScaleOfANearlyCentralCatadioptricCame
               crb_rotation, crb_translation, crb_scale, 100.0 * crb_scale / t_norm, rms_rotation, rms_translation);
   std::printf("[ mirror   ] |t| = %.3f m: reported std(|t|) %.4f (%.1f %% of |t|), RMS |t| error %.4f over %d trials; "
               "mean normalised squared error %.3f for 6 DOF\n",
-              t_norm, reported_std, 100.0 * reported_std / t_norm, rms_scale_error, refined, mean_nse);
+              t_norm, reported_std, 100.0 * reported_std / t_norm, rms_scale_error, kTrials, mean_nse);
   // The refinement attains the bound (issue 5: within 10%), and the bound on |t| is the issue's "about 0.15".
   EXPECT_NEAR(rms_rotation / crb_rotation, 1.0, 0.1);
   EXPECT_NEAR(rms_translation / crb_translation, 1.0, 0.1);
@@ -141,26 +161,14 @@ TEST(RefineCovarianceMirror, ScaleUncertaintyDependsOnTheGeometry) {
   for (int k = 0; k < 2; ++k) {
     const MirrorScene scene = MakeMirrorScene(seeds[k]);
     ASSERT_FALSE(scene.rays1.empty());
-    const Eigen::Vector3d t_hat = scene.truth.translation.normalized();
-    Random rng(7);
-    double sum_var = 0.0, sum_sq = 0.0;
-    for (int trial = 0; trial < kTrials; ++trial) {
-      const std::vector<Ray> rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
-      const std::vector<Ray> rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
-      RefineResult result;
-      ASSERT_TRUE(RefineRelativePose(RefineOptions(), rays1, rays2, scene.camera_class,
-                                     PerturbPose(scene.truth, 0.5 * kDegToRad, 0.02, &rng), &result)
-                      .ok());
-      ASSERT_TRUE(result.has_covariance);
-      sum_var += t_hat.dot(result.covariance.covariance.bottomRightCorner<3, 3>() * t_hat);
-      const double e = result.cam2_from_cam1.translation.dot(t_hat) - scene.truth.translation.norm();
-      sum_sq += e * e;
-    }
-    relative_std[k] = std::sqrt(sum_var / kTrials) / scene.truth.translation.norm();
+    NoisyTrials r;
+    RefineNoisyTrials(scene, kTrials, 7, &r);
+    if (HasFatalFailure()) return;
+    const double t_norm = scene.truth.translation.norm();
+    relative_std[k] = r.reported_scale_std / t_norm;
     std::printf("[ mirror   ] seed %llu: reported std(|t|) %.2f %% of |t|, RMS |t| error %.2f %%\n",
-                static_cast<unsigned long long>(seeds[k]), 100.0 * relative_std[k],
-                100.0 * std::sqrt(sum_sq / kTrials) / scene.truth.translation.norm());
-    EXPECT_NEAR(std::sqrt(sum_sq / kTrials) / (relative_std[k] * scene.truth.translation.norm()), 1.0, 0.2);
+                static_cast<unsigned long long>(seeds[k]), 100.0 * relative_std[k], 100.0 * r.rms_scale_error / t_norm);
+    EXPECT_NEAR(r.rms_scale_error / r.reported_scale_std, 1.0, 0.2);
   }
   EXPECT_GT(relative_std[1], 3.0 * relative_std[0]);
 }

@@ -425,6 +425,30 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(info.param.mode == RefineMode::kGoldStandard ? "gold_" : "sampson_") + name;
     });
 
+// The pose moved by delta = [omega; dt] in the coordinates of PoseCovariance: R' = Exp(omega) R, t' = t + dt.
+Rigid3d MovePose(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta) {
+  const Eigen::Vector3d w = delta.head<3>();
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return Rigid3d(r * pose.rotation, pose.translation + delta.tail<3>());
+}
+
+// The largest |SampsonAngularError| over the ray pairs at `pose` (zero where every pair of rays meets).
+double MaxSampsonResidual(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, const Rigid3d& pose) {
+  const Eigen::Quaterniond q(pose.rotation);
+  const double params_pose[7] = {q.x(), q.y(), q.z(), q.w(), pose.translation.x(), pose.translation.y(),
+                                 pose.translation.z()};
+  const double* params[1] = {params_pose};
+  double worst = 0.0;
+  for (size_t i = 0; i < rays1.size(); ++i) {
+    std::unique_ptr<ceres::CostFunction> f(SampsonAngularError::Create(rays1[i], rays2[i]));
+    double residual;
+    EXPECT_TRUE(f->Evaluate(params, &residual, nullptr));
+    worst = std::max(worst, std::abs(residual));
+  }
+  return worst;
+}
+
 TEST(UnobservablePoseDirections, AreNullMotionsOfTheNoiselessProblem) {
   // Moving the truth along a reported direction keeps every ray pair intersecting (zero Sampson residuals)
   // to first order; moving it along any other direction does not.
@@ -443,23 +467,7 @@ TEST(UnobservablePoseDirections, AreNullMotionsOfTheNoiselessProblem) {
     ASSERT_EQ(u.cols(), c == CameraClass::kCentralFinite ? 1 : 3);
     EXPECT_LT((u.transpose() * u - Eigen::MatrixXd::Identity(u.cols(), u.cols())).norm(), 1e-12);
     auto max_residual = [&](const Eigen::Matrix<double, 6, 1>& motion) {
-      const Eigen::Vector3d w = kStep * motion.head<3>();
-      const Rigid3d moved(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitX())
-                                  .toRotationMatrix() *
-                              truth.rotation,
-                          truth.translation + kStep * motion.tail<3>());
-      const Eigen::Quaterniond q(moved.rotation);
-      const double pose[7] = {q.x(), q.y(), q.z(), q.w(), moved.translation.x(), moved.translation.y(),
-                              moved.translation.z()};
-      double worst = 0.0;
-      for (size_t i = 0; i < scene.rays1.size(); ++i) {
-        std::unique_ptr<ceres::CostFunction> f(SampsonAngularError::Create(scene.rays1[i], scene.rays2[i]));
-        const double* params[1] = {pose};
-        double r;
-        EXPECT_TRUE(f->Evaluate(params, &r, nullptr));
-        worst = std::max(worst, std::abs(r));
-      }
-      return worst;
+      return MaxSampsonResidual(scene.rays1, scene.rays2, MovePose(truth, kStep * motion));
     };
     for (int j = 0; j < u.cols(); ++j) {
       EXPECT_LT(max_residual(u.col(j)), 1e-3 * kStep) << CameraClassName(c) << " direction " << j;
@@ -508,22 +516,7 @@ TEST(UnobservablePoseDirections, PushbroomWithCoincidentPlanesLosesTheInPlaneMot
   ASSERT_EQ(u.cols(), 3);
   EXPECT_LT((u.transpose() * u - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   auto max_residual = [&](const Eigen::Matrix<double, 6, 1>& motion) {
-    const Eigen::Vector3d w = kStep * motion.head<3>();
-    const Eigen::Matrix3d r =
-        Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitX()).toRotationMatrix() *
-        degenerate.rotation;
-    const Eigen::Quaterniond q(r);
-    const Eigen::Vector3d t = degenerate.translation + kStep * motion.tail<3>();
-    const double pose[7] = {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
-    double worst = 0.0;
-    for (size_t i = 0; i < pair.rays1.size(); ++i) {
-      std::unique_ptr<ceres::CostFunction> f(SampsonAngularError::Create(pair.rays1[i], pair.rays2[i]));
-      const double* params[1] = {pose};
-      double residual;
-      EXPECT_TRUE(f->Evaluate(params, &residual, nullptr));
-      worst = std::max(worst, std::abs(residual));
-    }
-    return worst;
+    return MaxSampsonResidual(pair.rays1, pair.rays2, MovePose(degenerate, kStep * motion));
   };
   for (int j = 0; j < 3; ++j) EXPECT_LT(max_residual(u.col(j)), 1e-3 * kStep) << "direction " << j;
   const Eigen::MatrixXd q = Eigen::JacobiSVD<Eigen::MatrixXd>(u, Eigen::ComputeFullU).matrixU();
