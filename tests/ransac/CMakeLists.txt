@@ -1,1 +1,2 @@
 ncsfm_add_test(NAME ransac SRCS ransac_test.cc LINK_LIBS ncsfm_ransac)
+ncsfm_add_test(NAME relative_pose_estimator SRCS relative_pose_estimator_test.cc LINK_LIBS ncsfm_ransac ncsfm_testing)

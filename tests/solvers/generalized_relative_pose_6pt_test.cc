@@ -290,8 +290,53 @@ TEST(GeneralizedRelativePose6pt, RejectsBadInput) {
   EXPECT_EQ(GeneralizedRelativePose6pt(no_start, l1, l2, &solutions).code(), StatusCode::kInvalidArgument);
 }
 
-// The fixed start set alone (as RANSAC uses it for the classes whose ray directions lie in planes, where
-// the direction-aligning start is degenerate) still reaches the true pose of noiseless problems.
+// Caller-given starts: from the true rotation the solver returns the true pose on every family, and the
+// options' start-set fields (here a combination the plain solver rejects) are ignored.
+TEST(GeneralizedRelativePose6pt, FromStartsAtTheTrueRotationIsExact) {
+  GeneralizedRelativePose6ptOptions options;
+  options.direction_aligning_start = false;
+  options.num_start_sets = 0;
+  for (Family family : kFamilies) {
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      const SyntheticScene scene = MakeProblem(family, 6, 0.0, 2000 + seed);
+      std::vector<Rigid3d> solutions;
+      const Status s = GeneralizedRelativePose6ptFromStarts(options, scene.Lines1(), scene.Lines2(),
+                                                            {scene.cam2_from_cam1.rotation}, &solutions);
+      ASSERT_TRUE(s.ok()) << FamilyName(family) << " seed " << seed << ": " << s.message();
+      const PoseError err = ClosestError(solutions, scene.cam2_from_cam1);
+      EXPECT_LT(err.rotation, kNoiselessRotationTol) << FamilyName(family) << " seed " << seed;
+      EXPECT_LT(err.translation, kNoiselessTranslationTol) << FamilyName(family) << " seed " << seed;
+    }
+  }
+}
+
+TEST(GeneralizedRelativePose6pt, FromStartsRejectsBadStarts) {
+  const SyntheticScene scene = MakeProblem(Family::kRig, 6, 0.0, 7);
+  const GeneralizedRelativePose6ptOptions options;
+  std::vector<Rigid3d> solutions(2);
+  auto code = [&](const std::vector<Eigen::Matrix3d>& starts) {
+    return GeneralizedRelativePose6ptFromStarts(options, scene.Lines1(), scene.Lines2(), starts, &solutions).code();
+  };
+  EXPECT_EQ(code({}), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(solutions.empty());
+  const Eigen::Matrix3d good = scene.cam2_from_cam1.rotation;
+  EXPECT_EQ(code({good, 2.0 * good}), StatusCode::kInvalidArgument);  // not orthonormal
+  EXPECT_EQ(code({good, -good}), StatusCode::kInvalidArgument);       // a reflection (det -1)
+  Eigen::Matrix3d nan = good;
+  nan(1, 2) = std::nan("");
+  EXPECT_EQ(code({nan}), StatusCode::kInvalidArgument);
+  const Status s =
+      GeneralizedRelativePose6ptFromStarts(options, scene.Lines1(), scene.Lines2(), {good, -good}, &solutions);
+  EXPECT_NE(s.message().find("start 1"), std::string::npos) << s.message();
+  GeneralizedRelativePose6ptOptions invalid;
+  invalid.max_iterations = 0;
+  EXPECT_EQ(GeneralizedRelativePose6ptFromStarts(invalid, scene.Lines1(), scene.Lines2(), {good}, &solutions).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(code({good}), StatusCode::kOk);
+}
+
+// The fixed start set alone (without the direction-aligning start, which is degenerate for the classes whose
+// ray directions lie in planes) still reaches the true pose of noiseless problems.
 TEST(GeneralizedRelativePose6pt, FixedStartsAloneFindTheTruePose) {
   NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();
   GeneralizedRelativePose6ptOptions options;

@@ -99,11 +99,14 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 //   planar_stereo N=100 50%: trials 28 and 72 are search (the truth's basin scores better, 52.0 against 54.2 and
 //     52.4 against 60.4), 98 a wrong pose that scores better (51.03 against 51.12), 64 the truth's own
 //     refinement ending 7.4 deg off in direction (tolerance 5.9) with one outlier in its consensus.
+// 2026-12-24, later: with the x-slit-finite-infinite minimal samples descending from randomised, spread starts
+// (ransac/relative_pose_estimator.cc, SpreadStarts) pushbroom N=100 went to 97 (30%: 25, 39, 55 fail as above;
+// 76 passes) and 99 (50%: trial 68 fails), so N=100 50% runs in CTest now.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
   const bool n100 = c.num_correspondences == 100, fifty = c.outlier_ratio > 0.4;
   switch (c.family) {
-    case RobustFamily::kPushbroom: return n100;
+    case RobustFamily::kPushbroom: return n100 && !fifty;
     case RobustFamily::kPlanarStereo: return fifty;
     default: return false;
   }

@@ -1,7 +1,10 @@
 #include "ncsfm/ransac/relative_pose_estimator.h"
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/pose/axis_shift.h"
@@ -33,25 +36,61 @@ bool SameRay(const Ray& a, const Ray& b) {
 
 // Six-point solver settings (measured, see the header): for minimal samples a few cheap starts, since
 // RANSAC makes up for a missed root with more samples; for non-minimal fits the full start set.
-GeneralizedRelativePose6ptOptions SixPointOptions(CameraClass camera_class, bool minimal) {
+GeneralizedRelativePose6ptOptions SixPointOptions(bool minimal) {
   GeneralizedRelativePose6ptOptions six;
   if (!minimal) {
     six.num_start_sets = 1;
     return six;
   }
   six.max_iterations = 15;
-  if (camera_class == CameraClass::kAxialInfinite || camera_class == CameraClass::kXSlitFiniteInfinite) {
-    // Their directions are confined to planes, so the direction-aligning rotation keeps those planes
-    // fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and never converges (its
-    // descent reached the truth in 0 of 1,600 clean samples; it was 1/3 and 1/5 of the descents here):
-    // screen the fixed set instead, without it.
-    six.direction_aligning_start = false;
-    six.num_start_sets = 1;
-    six.max_descents = camera_class == CameraClass::kAxialInfinite ? 2 : 4;
-  } else {
-    six.num_start_sets = 0;
-  }
+  six.num_start_sets = 0;
   return six;
+}
+
+// Axial-infinite and x-slit-finite-infinite directions are confined to planes, so the direction-aligning
+// rotation keeps those planes fixed (R e1 = e1 for axial-infinite: the degenerate pose of MATH.md §5) and
+// its descent reached the truth in 0 of 1,600 clean samples. Their minimal samples descend instead from
+// this many starts, spread as far apart as rotations go (the Klein four-group {I, Rx(pi), Ry(pi), Rz(pi)}:
+// 180 deg between any two) and turned by a rotation drawn uniformly for each sample.
+int NumSpreadStarts(CameraClass camera_class) {
+  switch (camera_class) {
+    case CameraClass::kAxialInfinite: return 2;
+    case CameraClass::kXSlitFiniteInfinite: return 3;
+    default: return 0;
+  }
+}
+
+// SplitMix64's finaliser (Steele, Lea, Flood 2014): a well-mixed 64-bit hash step.
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// The starts of a minimal sample (see NumSpreadStarts): Q * K_j, j < count, with Q uniform on SO(3)
+// (Shoemake's quaternion from three uniforms) drawn from a hash of the sample's indices, so that the same
+// sample always gets the same starts and the run stays deterministic for a given RANSAC seed.
+std::vector<Eigen::Matrix3d> SpreadStarts(const std::vector<int>& sample, int count) {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (int i : sample) h = SplitMix64(h ^ static_cast<uint64_t>(i));
+  double u[3];
+  for (double& x : u) {
+    h = SplitMix64(h);
+    x = static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+  }
+  const double a = std::sqrt(1.0 - u[0]), b = std::sqrt(u[0]);
+  const Eigen::Quaterniond q(b * std::cos(2.0 * M_PI * u[2]), a * std::sin(2.0 * M_PI * u[1]),
+                             a * std::cos(2.0 * M_PI * u[1]), b * std::sin(2.0 * M_PI * u[2]));
+  const Eigen::Matrix3d rotation = q.toRotationMatrix();
+  std::vector<Eigen::Matrix3d> starts;
+  for (int j = 0; j < count && j < 4; ++j) {
+    Eigen::Vector3d signs = -Eigen::Vector3d::Ones();  // j = 1, 2, 3: rotation by pi about axis j - 1
+    if (j == 0) signs.setOnes();
+    else signs(j - 1) = 1.0;
+    starts.push_back(rotation * signs.asDiagonal());
+  }
+  return starts;
 }
 
 }  // namespace
@@ -191,7 +230,8 @@ int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, std::v
 }
 
 // The five- or six-point solver on the sample (minimal: the direction-aligning start alone for the six
-// points; non-minimal: the six-point least squares with the full fixed start set).
+// points, or the spread starts of SpreadStarts; non-minimal: the six-point least squares with the
+// direction-aligning start and one fixed start set).
 int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, bool minimal,
                                              std::vector<Model>* models) const {
   std::vector<PluckerLine> l1, l2;
@@ -207,8 +247,13 @@ int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, boo
     if (!CentralRelativePose5pt(CentralRelativePose5ptOptions(), l1, l2, &poses).ok()) return 0;
     unobservable = kTranslationScale;
   } else {
-    GeneralizedRelativePose6ptOptions six = SixPointOptions(camera_class_, minimal);
-    if (!GeneralizedRelativePose6pt(six, l1, l2, &poses).ok()) return 0;
+    const GeneralizedRelativePose6ptOptions six = SixPointOptions(minimal);
+    const int num_spread = NumSpreadStarts(camera_class_);
+    const Status solved =
+        minimal && num_spread > 0
+            ? GeneralizedRelativePose6ptFromStarts(six, l1, l2, SpreadStarts(sample, num_spread), &poses)
+            : GeneralizedRelativePose6pt(six, l1, l2, &poses);
+    if (!solved.ok()) return 0;
   }
   std::vector<RelativePoseCandidate> candidates(poses.size());
   for (size_t k = 0; k < poses.size(); ++k) {

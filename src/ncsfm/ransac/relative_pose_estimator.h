@@ -36,8 +36,20 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 //                        every root: RANSAC makes up for it by drawing more samples).
 //   The six-point solver starts from the direction-aligning rotation alone (axial-finite, x-slit with two
 //   finite slits, non-central) or, for axial-infinite and x-slit-finite-infinite, whose directions lie in
-//   planes so that this rotation is degenerate, from the 2 (axial-infinite) or 4 (x-slit) of 24 fixed
-//   rotations with the lowest initial cost.
+//   planes so that this rotation is degenerate, from 2 (axial-infinite) or 3 (x-slit) rotations 180 deg
+//   apart (elements of the Klein four-group), turned by a rotation drawn uniformly from a hash of the
+//   sample's indices (deterministic: the same sample, the same starts).
+//   Why random rather than fixed: of the 24 octahedral starts, each reached the true root of a clean
+//   pushbroom sample in about 10% of the samples whatever its initial cost (robust-matrix pushbroom
+//   problems, N = 100, 50% outliers, 1 px, 1,022 clean samples, a /tmp diagnostic; most descents that miss
+//   converge to one of the problem's other real roots, in 5-10 iterations), so ranking them by that cost
+//   (what the solver did here before 2026-12-24: the 4 of 24 with the lowest cost) bought nothing: the
+//   truth among the roots of 32% of the samples, 31-34% (two draws) for 4 starts picked at random, 39% for
+//   4 spread starts under a random rotation and 31% for 3 of them (one descent and the 24-start screening
+//   less per sample than before, for the same share). Robust matrix, pushbroom (100 trials per cell):
+//   N = 100 96 -> 97 (30%), 98 -> 99 (50%); N = 1000 100 -> 100, 99 -> 100; instructions (callgrind, 30
+//   trials of N = 100, whole process) -19% at 50%, -12% at 30%; axial-infinite (2 starts, BM_Ransac50,
+//   16 problems, all succeed before and after) -18%.
 // Local optimisation (EstimateNonMinimal) solves by the class's LINEAR least squares on the inliers,
 // which keeps every class on its most specific, best-conditioned model; below the linear minimal count
 // it falls back to the six-point least squares (non-central classes) or the five-point solver
@@ -54,8 +66,9 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 //   samples and successes): callgrind instructions per problem -32% (axial-finite, x-slit, non-central),
 //   -35% (axial-infinite), -37% (x-slit-finite-infinite); CPU on a shared 2-core machine: 6.0, 12.2,
 //   9.9, 35.8 and 6.3 ms. Per sample axial-infinite and x-slit-finite-infinite still cost 1.9x and 3.4x
-//   axial-finite (callgrind), because they descend from 2 and 4 screened starts instead of 1; each
-//   screened descent reaches the truth in only 4-8% of clean samples, so fewer descents cost successes.
+//   axial-finite (callgrind), because they descended from 2 and 4 screened starts instead of 1 (now 2 and 3
+//   spread starts, see above); each descent reaches the truth in only 4-13% of clean samples, so fewer
+//   descents cost successes.
 // Known weakness: at the degenerate axial-infinite pose (R e1 = ±e1, MATH.md §5) the six-point
 // least squares for t is singular at the truth, and its hypotheses explain fewer of the inliers than
 // the linear 11-point ones (53-60 against 64-66 of ~70); the observable t1 is recovered by both.

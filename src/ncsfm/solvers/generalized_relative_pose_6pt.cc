@@ -40,6 +40,8 @@ constexpr int kPolishIterations = 4;
 // one would be below round-off, so the polish stops (it ran all kPolishIterations on roots that LM had
 // already converged: 16% of a pushbroom RANSAC run under callgrind).
 constexpr double kPolishConvergedStep = 1e-10;
+// A caller's start rotation must satisfy |R^T R - I|_F <= this.
+constexpr double kStartRotationTol = 1e-6;
 // Start sets precomputed once (GeneralizedRelativePose6ptStarts is deterministic and prefix-stable).
 constexpr int kCachedStartSets = 32;
 
@@ -315,29 +317,11 @@ struct Found {
 
 // Descends from every start, polishes, checks, deduplicates; appends to *found.
 template <int Rows>
-void SolveFromStarts(const Columns<Rows>& columns, const Correspondences& d,
-                     const GeneralizedRelativePose6ptOptions& options, const std::vector<Eigen::Matrix3d>& starts,
-                     std::vector<Found>* found, int* non_isolated) {
-  const int n = d.size();
-  std::vector<Eigen::Matrix3d> chosen = starts;
-  // The first start (the direction-aligning rotation, if there is one) is always kept.
-  const size_t num_kept = options.direction_aligning_start ? 1 : 0;
-  if (options.max_descents > 0 && static_cast<size_t>(options.max_descents) + num_kept < starts.size()) {
-    // Descend only from the starts with the lowest projected cost.
-    std::vector<std::pair<double, int>> order;
-    Projected<Rows> p;
-    for (size_t k = num_kept; k < starts.size(); ++k) {
-      Project(columns, starts[k], &p);
-      order.emplace_back(p.ok ? p.cost : std::numeric_limits<double>::infinity(), static_cast<int>(k));
-    }
-    std::stable_sort(order.begin(), order.end());
-    chosen.assign(starts.begin(), starts.begin() + num_kept);
-    for (int k = 0; k < options.max_descents && k < static_cast<int>(order.size()); ++k) {
-      chosen.push_back(starts[order[k].second]);
-    }
-  }
+void SolveFromStarts(const Columns<Rows>& columns, const GeneralizedRelativePose6ptOptions& options,
+                     const std::vector<Eigen::Matrix3d>& starts, std::vector<Found>* found, int* non_isolated) {
+  const int n = columns.size();
   std::vector<Rigid3d> known;
-  for (const Eigen::Matrix3d& start : chosen) {
+  for (const Eigen::Matrix3d& start : starts) {
     const Descent descent = LevenbergMarquardt(columns, start, options.max_iterations, known);
     if (descent.stopped_at_known_root || !descent.ok) continue;
     if (n > kMinimal && !descent.converged) continue;
@@ -378,7 +362,6 @@ bool GeneralizedRelativePose6ptOptions::IsValid(std::string* error) const {
     return fail("num_start_sets must be >= 1 without the direction-aligning start");
   }
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
-  if (max_descents < 0) return fail("max_descents must be >= 0");
   if (!(root_tolerance > 0.0) || !std::isfinite(root_tolerance)) return fail("root_tolerance must be > 0 and finite");
   return true;
 }
@@ -415,47 +398,12 @@ std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets
 
 }  // namespace internal
 
-Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& options,
-                                  const std::vector<PluckerLine>& lines1, const std::vector<PluckerLine>& lines2,
-                                  std::vector<Rigid3d>* solutions) {
-  std::string error;
-  if (!options.IsValid(&error)) {
-    solutions->clear();
-    return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
-  }
-  std::vector<Eigen::Matrix3d> starts;
-  if (options.direction_aligning_start && lines1.size() == lines2.size()) {
-    // First start: the rotation that best aligns the ray directions (exact for distant points).
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (size_t i = 0; i < lines1.size(); ++i) {
-      const double n1 = lines1[i].direction().norm(), n2 = lines2[i].direction().norm();
-      if (n1 > 0.0 && n2 > 0.0) H += lines2[i].direction() * lines1[i].direction().transpose() / (n1 * n2);
-    }
-    if (H.allFinite() && H.norm() > 0.0) starts.push_back(ProjectToSO3(H));
-  }
-  // The fixed sets are prefix-stable (set k does not depend on how many follow): built once for up to
-  // kCachedStartSets sets (regenerating them took ~3% of RANSAC time), fresh beyond that.
-  static const std::vector<Eigen::Matrix3d> cached = internal::GeneralizedRelativePose6ptStarts(kCachedStartSets);
-  if (options.num_start_sets <= kCachedStartSets) {
-    starts.insert(starts.end(), cached.begin(), cached.begin() + 24 * options.num_start_sets);
-  } else {
-    for (const Eigen::Matrix3d& r : internal::GeneralizedRelativePose6ptStarts(options.num_start_sets)) {
-      starts.push_back(r);
-    }
-  }
-  return internal::GeneralizedRelativePose6ptFromStarts(options, lines1, lines2, starts, solutions);
-}
+namespace {
 
-namespace internal {
-
-Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
-                                            const std::vector<PluckerLine>& lines1,
-                                            const std::vector<PluckerLine>& lines2,
-                                            const std::vector<Eigen::Matrix3d>& starts,
-                                            std::vector<Rigid3d>* solutions) {
-  solutions->clear();
-  std::string error;
-  if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+// The solver proper (options already checked): validates the lines, descends from `starts`.
+Status SolveValidated(const GeneralizedRelativePose6ptOptions& options, const std::vector<PluckerLine>& lines1,
+                      const std::vector<PluckerLine>& lines2, const std::vector<Eigen::Matrix3d>& starts,
+                      std::vector<Rigid3d>* solutions) {
   if (lines1.size() != lines2.size()) {
     return Status(StatusCode::kInvalidArgument, "lines1 and lines2 differ in size");
   }
@@ -488,9 +436,9 @@ Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOpti
   std::vector<Found> found;
   int non_isolated = 0;
   if (n == kMinimal) {
-    SolveFromStarts(Columns<kMinimal>(d), d, options, starts, &found, &non_isolated);
+    SolveFromStarts(Columns<kMinimal>(d), options, starts, &found, &non_isolated);
   } else {
-    SolveFromStarts(Columns<Eigen::Dynamic>(d), d, options, starts, &found, &non_isolated);
+    SolveFromStarts(Columns<Eigen::Dynamic>(d), options, starts, &found, &non_isolated);
   }
   std::stable_sort(found.begin(), found.end(), [](const Found& x, const Found& y) { return x.cost < y.cost; });
   for (const Found& f : found) solutions->push_back(f.pose);
@@ -501,6 +449,57 @@ Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOpti
   return Status(StatusCode::kNoSolution, "no start rotation converged to a root");
 }
 
-}  // namespace internal
+}  // namespace
+
+Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& options,
+                                  const std::vector<PluckerLine>& lines1, const std::vector<PluckerLine>& lines2,
+                                  std::vector<Rigid3d>* solutions) {
+  solutions->clear();
+  std::string error;
+  if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+  std::vector<Eigen::Matrix3d> starts;
+  if (options.direction_aligning_start && lines1.size() == lines2.size()) {
+    // First start: the rotation that best aligns the ray directions (exact for distant points).
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < lines1.size(); ++i) {
+      const double n1 = lines1[i].direction().norm(), n2 = lines2[i].direction().norm();
+      if (n1 > 0.0 && n2 > 0.0) H += lines2[i].direction() * lines1[i].direction().transpose() / (n1 * n2);
+    }
+    if (H.allFinite() && H.norm() > 0.0) starts.push_back(ProjectToSO3(H));
+  }
+  // The fixed sets are prefix-stable (set k does not depend on how many follow): built once for up to
+  // kCachedStartSets sets (regenerating them took ~3% of RANSAC time), fresh beyond that.
+  static const std::vector<Eigen::Matrix3d> cached = internal::GeneralizedRelativePose6ptStarts(kCachedStartSets);
+  if (options.num_start_sets <= kCachedStartSets) {
+    starts.insert(starts.end(), cached.begin(), cached.begin() + 24 * options.num_start_sets);
+  } else {
+    for (const Eigen::Matrix3d& r : internal::GeneralizedRelativePose6ptStarts(options.num_start_sets)) {
+      starts.push_back(r);
+    }
+  }
+  return SolveValidated(options, lines1, lines2, starts, solutions);
+}
+
+Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
+                                            const std::vector<PluckerLine>& lines1,
+                                            const std::vector<PluckerLine>& lines2,
+                                            const std::vector<Eigen::Matrix3d>& starts,
+                                            std::vector<Rigid3d>* solutions) {
+  solutions->clear();
+  // Only the descent's options apply here (the start-set fields are ignored).
+  GeneralizedRelativePose6ptOptions descent = options;
+  descent.num_start_sets = 1;
+  std::string error;
+  if (!descent.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "invalid options: " + error);
+  if (starts.empty()) return Status(StatusCode::kInvalidArgument, "no start rotation given");
+  for (size_t k = 0; k < starts.size(); ++k) {
+    const Eigen::Matrix3d& r = starts[k];
+    if (!r.allFinite() || !((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() <= kStartRotationTol) ||
+        !(r.determinant() > 0.0)) {
+      return Status(StatusCode::kInvalidArgument, "start " + std::to_string(k) + " is not a rotation matrix");
+    }
+  }
+  return SolveValidated(descent, lines1, lines2, starts, solutions);
+}
 
 }  // namespace ncsfm

@@ -68,13 +68,10 @@ struct GeneralizedRelativePose6ptOptions {
   // false: no direction-aligning start. For axial-infinite and x-slit-finite-infinite cameras, whose
   // directions lie in planes, that rotation keeps the planes fixed and its descent reached the true pose
   // (rotation < 10 deg) in 0 of 1,600 clean RANSAC samples each (N = 100, 50% outliers, 1 px, the
-  // problems of BM_Ransac50), against 4-11% for each of the best-screened fixed starts.
+  // problems of BM_Ransac50), against 4-11% for each of the best-screened fixed starts (measured then, with the
+  // screening by initial cost since removed: it chose no better than chance, ransac/relative_pose_estimator.h).
   bool direction_aligning_start = true;
   int max_iterations = 40;        // Levenberg-Marquardt iterations per start
-  // If > 0: descend from the first start (the direction-aligning rotation, if used) and from this many of
-  // the others, those with the lowest initial projected cost |rho(R)|^2 (one evaluation per start).
-  // 0: from every start.
-  int max_descents = 0;
   double root_tolerance = 1e-8;   // max |row residual| / (1 + |t|) of an accepted minimal-case root
 
   bool IsValid(std::string* error) const;
@@ -84,16 +81,20 @@ Status GeneralizedRelativePose6pt(const GeneralizedRelativePose6ptOptions& optio
                                   const std::vector<PluckerLine>& lines1, const std::vector<PluckerLine>& lines2,
                                   std::vector<Rigid3d>* solutions);
 
-namespace internal {
-// The deterministic start rotations: 24 per set (set 0 is the octahedral group itself).
-std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets);
-// The solver from the given start rotations (cam2_from_cam1 rotations) instead of the fixed set; with
-// options.direction_aligning_start, starts[0] is taken to be that start (kept by max_descents).
+// The same solver descending from the caller's start rotations (each a cam2_from_cam1 rotation, e.g. a prior
+// from an IMU, or RANSAC's randomised starts, ransac/relative_pose_estimator.h) instead of the options'
+// start sets: options.max_iterations and root_tolerance apply, num_start_sets and direction_aligning_start
+// are ignored. Returns kInvalidArgument, besides the cases above, if `starts` is empty or a start is not a
+// rotation (non-finite, |R^T R - I| > 1e-6 or det R < 0).
 Status GeneralizedRelativePose6ptFromStarts(const GeneralizedRelativePose6ptOptions& options,
                                             const std::vector<PluckerLine>& lines1,
                                             const std::vector<PluckerLine>& lines2,
                                             const std::vector<Eigen::Matrix3d>& starts,
                                             std::vector<Rigid3d>* solutions);
+
+namespace internal {
+// The deterministic start rotations: 24 per set (set 0 is the octahedral group itself).
+std::vector<Eigen::Matrix3d> GeneralizedRelativePose6ptStarts(int num_start_sets);
 }  // namespace internal
 
 }  // namespace ncsfm
