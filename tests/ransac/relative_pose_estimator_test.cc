@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "ncsfm/pose/angular_error.h"
 #include "ncsfm/ransac/ransac.h"
 #include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
@@ -100,6 +102,54 @@ TEST(RelativePoseEstimator, SampleDegeneracyPreChecks) {
   Problem q = MakeProblem(CameraClass::kNonCentral, 0.0, 0.0, 13);
   for (int i = 0; i < 6; ++i) q.rays1[i].origin = Eigen::Vector3d(0.1, -0.2, 0.3);
   EXPECT_TRUE(MakeEstimator(q).IsSampleDegenerate({0, 1, 2, 3, 4, 5}));
+}
+
+// A pushbroom pose in the coincident-planes valley (R n1 = n2, |t| large in the common plane) explains many
+// pairs that cannot correspond; the estimator calls it degenerate, and not the truth, nor the same large
+// baseline away from coincidence, nor anything without a threshold or for another class.
+TEST(RelativePoseEstimator, CoincidentPlanesValleyPoseIsDegenerate) {
+  const Problem p = MakeProblem(CameraClass::kXSlitFiniteInfinite, 0.0, 0.0, 21);
+  RelativePoseEstimator estimator = MakeEstimator(p);
+  const Rigid3d& truth = p.scene.canonical_cam2_from_cam1;
+  const Eigen::Vector3d n = Eigen::Vector3d(0.0, -p.frame.w, 1.0).normalized();  // both views' plane normal
+  // The rotation nearest the truth with R n = n, and baselines of 1e3 |t| along directions in that plane.
+  const Eigen::Matrix3d rotation =
+      Eigen::Quaterniond::FromTwoVectors(truth.rotation * n, n).toRotationMatrix() * truth.rotation;
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  const double kThreshold = 3.0 / 800.0;
+  estimator.set_degeneracy_threshold(kThreshold);
+  int flagged = 0;
+  double best_fraction = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2.0 * M_PI * k / 8.0;
+    const Rigid3d valley(rotation, 1e3 * truth.translation.norm() * (std::cos(a) * u + std::sin(a) * v) +
+                                       truth.translation.dot(n) * n);
+    int explained = 0;
+    const int n_rays = static_cast<int>(p.rays1.size());
+    for (int i = 0; i < n_rays; ++i) explained += estimator.Residual(valley, i) < kThreshold;  // true pairs
+    int shuffled = 0;
+    for (int i = 0; i < n_rays; ++i) {
+      shuffled += AngularError(valley, p.rays1[i], p.rays2[(i + 37) % n_rays]) < kThreshold;
+    }
+    best_fraction = std::max(best_fraction, static_cast<double>(shuffled) / n_rays);
+    const bool degenerate = estimator.IsModelDegenerate(valley);
+    flagged += degenerate;
+    std::printf("[ estimator ] valley pose, baseline direction %d/8: %d / %d correspondences and %d shuffled pairs "
+                "explained, degenerate %d\n", k, explained, n_rays, shuffled, degenerate);
+    // The same baseline with the truth's rotation (11+ deg from coincidence) is not gated in.
+    EXPECT_FALSE(estimator.IsModelDegenerate(Rigid3d(truth.rotation, valley.translation)));
+  }
+  EXPECT_GT(best_fraction, 0.1);
+  EXPECT_EQ(flagged, 8);
+  EXPECT_FALSE(estimator.IsModelDegenerate(truth));
+  // No threshold, no check; other classes are never checked.
+  RelativePoseEstimator unset = MakeEstimator(p);
+  const Rigid3d valley(rotation, 1e3 * truth.translation.norm() * u + truth.translation.dot(n) * n);
+  EXPECT_FALSE(unset.IsModelDegenerate(valley));
+  const Problem rig = MakeProblem(CameraClass::kNonCentral, 0.0, 0.0, 21);
+  RelativePoseEstimator rig_estimator = MakeEstimator(rig);
+  rig_estimator.set_degeneracy_threshold(kThreshold);
+  EXPECT_FALSE(rig_estimator.IsModelDegenerate(valley));
 }
 
 // The classes whose ray directions lie in planes (axial-infinite, x-slit-finite-infinite) descend from starts

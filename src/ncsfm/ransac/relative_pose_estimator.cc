@@ -1,5 +1,6 @@
 #include "ncsfm/ransac/relative_pose_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -144,6 +145,34 @@ RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const Lin
     extent_ = std::sqrt(sum_sq / (2.0 * rays1_.size()));
     if (extent_ > 0.0) max_baseline_ = kMaxBaselineToCameraExtent * extent_;
   }
+  if (camera_class_ == CameraClass::kXSlitFiniteInfinite && rays1_.size() > 1) {
+    // Canonical x-slit-finite-infinite frames: the infinite slit is n_c = (0, -W, 1) / |.| (canonical_frame.h).
+    plane_normal1_ = Eigen::Vector3d(0.0, -frame1_.w, 1.0).normalized();
+    plane_normal2_ = Eigen::Vector3d(0.0, -frame2_.w, 1.0).normalized();
+    // Fixed pairs of different correspondences, spread over the data: i -> (i + offset) mod n for a few
+    // offsets coprime-ish to n (never i itself).
+    const int n = static_cast<int>(rays1_.size());
+    const int num = std::min(kNumShuffledPairs, n);
+    for (int k = 0; k < num; ++k) {
+      const int i = static_cast<int>((static_cast<long>(k) * n) / num);
+      const int j = (i + 1 + (7 * k + 3) % (n - 1)) % n;
+      shuffled_pairs_.emplace_back(i, j);
+    }
+  }
+}
+
+bool RelativePoseEstimator::IsModelDegenerate(const Model& model) const {
+  if (degeneracy_threshold_ <= 0.0 || shuffled_pairs_.empty()) return false;
+  const double c = std::abs((model.rotation * plane_normal1_).dot(plane_normal2_));
+  if (c < std::cos(kCoincidentPlanesGateRad)) return false;
+  const int num = static_cast<int>(shuffled_pairs_.size());
+  const int max_explained = 2 + num / 100;
+  int explained = 0;
+  for (const auto& [i, j] : shuffled_pairs_) {
+    const double r = AngularError(model, rays1_[i], rays2_[j]);
+    if (std::isfinite(r) && r < degeneracy_threshold_ && ++explained > max_explained) return true;
+  }
+  return false;
 }
 
 bool RelativePoseEstimator::IsSampleDegenerate(const std::vector<int>& sample) const {
@@ -184,6 +213,7 @@ int RelativePoseEstimator::SelectCandidates(const std::vector<int>& sample,
   for (const RelativePoseCandidate& c : *candidates) {
     if (static_cast<long>(c.num_in_front) * best.num_tested < static_cast<long>(best.num_in_front) * c.num_tested) break;
     if (max_baseline_ > 0.0 && !(c.cam2_from_cam1.translation.norm() <= max_baseline_)) continue;
+    if (IsModelDegenerate(c.cam2_from_cam1)) continue;
     models->push_back(c.cam2_from_cam1);
   }
   return static_cast<int>(models->size());

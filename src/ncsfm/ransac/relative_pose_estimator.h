@@ -1,6 +1,8 @@
 #ifndef NCSFM_RANSAC_RELATIVE_POSE_ESTIMATOR_H_
 #define NCSFM_RANSAC_RELATIVE_POSE_ESTIMATOR_H_
 
+#include <cmath>
+#include <utility>
 #include <vector>
 
 #include "ncsfm/classify/canonical_frame.h"
@@ -88,6 +90,16 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // kCoincidentAxesAngleTol / kCoincidentAxesOffsetTol x the camera extent) get the shift that puts the most
 // correspondences in front (pose/axis_shift.h, over all data); nearly coincident ones keep their own shift as
 // well, as a second hypothesis.
+//
+// Coincident direction planes (x-slit-finite-infinite, e.g. pushbroom): at R n1 = ±n2 (n_i the normal of the
+// plane view i's ray directions are parallel to) a pose with |t| growing without bound explains, in the limit,
+// every correspondence whose heights n.X agree, outliers included (refine/pose_covariance.h reports that pose's
+// lost directions). RANSAC can prefer such a pose to the truth (bench runner, pushbroom N = 1000, 50%
+// outliers, trial 1: a hypothesis 0.006 deg from coincidence with |t| = 6670 for 1.28 had 527 inliers against
+// the truth's ~500, and refinement slid to |t| = 4e5). Those poses also explain pairs that cannot correspond:
+// 25% of shuffled pairs (i, j != i) there, against 0.2% for the truth. With an inlier threshold set
+// (set_degeneracy_threshold), a hypothesis within kCoincidentPlanesGateRad of coincidence that explains more
+// than 2 + 1% of kNumShuffledPairs fixed shuffled pairs is discarded as degenerate.
 class RelativePoseEstimator {
  public:
   using Model = Rigid3d;
@@ -104,8 +116,14 @@ class RelativePoseEstimator {
 
   const int kMinNumSamples;
   static constexpr double kMaxBaselineToCameraExtent = 1e4;
+  static constexpr double kCoincidentPlanesGateRad = 1.0 * M_PI / 180.0;
+  static constexpr int kNumShuffledPairs = 200;
   static constexpr double kCoincidentAxesAngleTol = 1e-2;   // radians
   static constexpr double kCoincidentAxesOffsetTol = 1e-2;  // times the camera extent
+
+  // The residual below which a shuffled pair counts as explained in the coincident-planes check (the class
+  // comment); RANSAC's inlier threshold (radians). 0 (the default): no check.
+  void set_degeneracy_threshold(double max_error_rad) { degeneracy_threshold_ = max_error_rad; }
 
   size_t NumData() const { return rays1_.size(); }
   MinimalSolver minimal_solver() const { return solver_; }
@@ -122,6 +140,10 @@ class RelativePoseEstimator {
   // depth (beta, t3 and t_parallel are free, MATH.md §5), so there the residual is the distance between
   // the two rays divided by their larger |depth|: the angle the gap subtends, without cheirality.
   double Residual(const Model& model, int i) const;
+  // The coincident-planes check of the class comment: true for an x-slit-finite-infinite model within
+  // kCoincidentPlanesGateRad of R n1 = ±n2 that explains too many shuffled pairs (only with a degeneracy
+  // threshold set; always false for the other classes). Hypotheses for which it holds are discarded.
+  bool IsModelDegenerate(const Model& model) const;
 
  private:
   // Keeps the candidates as good as the best on cheirality over the sample, within the baseline bound.
@@ -140,6 +162,9 @@ class RelativePoseEstimator {
   std::vector<PluckerLine> lines1_, lines2_;
   double extent_ = 0.0;        // RMS spread of the ray origins (0 for central classes)
   double max_baseline_ = 0.0;  // 0: no bound (central classes, or rays from one point)
+  double degeneracy_threshold_ = 0.0;
+  Eigen::Vector3d plane_normal1_ = Eigen::Vector3d::Zero(), plane_normal2_ = Eigen::Vector3d::Zero();
+  std::vector<std::pair<int, int>> shuffled_pairs_;  // (i, j != i), x-slit-finite-infinite only
 };
 
 }  // namespace ncsfm

@@ -60,7 +60,8 @@ Status EstimateRelativePoseRobust(const RobustRelativePoseOptions& options, cons
   can2.reserve(rays2.size());
   for (const Ray& r : rays1) can1.push_back(r.Transformed(f1.canonical_from_local));
   for (const Ray& r : rays2) can2.push_back(r.Transformed(f2.canonical_from_local));
-  const RelativePoseEstimator estimator(tv.camera_class, linear, f1, f2, can1, can2);
+  RelativePoseEstimator estimator(tv.camera_class, linear, f1, f2, can1, can2);
+  estimator.set_degeneracy_threshold(options.ransac.max_error);
   const RansacReport<Rigid3d> ransac = LoMsac<RelativePoseEstimator>(options.ransac, estimator).Estimate();
   report->num_trials = ransac.num_trials;
   report->num_local_optimizations = ransac.num_local_optimizations;
