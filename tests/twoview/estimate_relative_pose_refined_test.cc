@@ -165,6 +165,32 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   EXPECT_LE(false_inliers(best), 1);
 }
 
+// Robust matrix, pushbroom N = 100, 30% outliers, trial 39: the gold-standard cost has no minimum near the truth
+// (the truth is 0.5-1.4 deg from coincident direction planes, and with |t| free the cost falls towards the valley
+// R n1 = n2, |t| -> inf: robust_matrix_test.cc). Refinement from the robust estimate (0.12 deg, |t| 1% off) ended
+// there with |t| 131 times the truth; the pipeline now keeps the robust estimate and says why.
+TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesValleyKeepsTheRobustEstimate) {
+  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.3, 39);
+  RobustCase c;
+  std::string error;
+  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.3, seed, &c, &error)) << error;
+  RefinedRelativePoseOptions options;
+  options.robust.ransac.random_seed = seed;
+  RefinedRelativePoseReport report;
+  ASSERT_TRUE(EstimateRelativePoseRefined(options, c.rays1, c.rays2, &report).ok());
+  EXPECT_EQ(report.robust.two_view.camera_class, CameraClass::kXSlitFiniteInfinite);
+  EXPECT_FALSE(report.refinement.refined);
+  EXPECT_EQ(report.refinement.refine_status.code(), StatusCode::kDegenerate);
+  EXPECT_NE(report.refinement.refine_status.message().find("coincident-planes valley"), std::string::npos)
+      << report.refinement.refine_status.message();
+  const Rigid3d& pose = report.refinement.cam2_from_cam1;
+  EXPECT_EQ(pose.rotation, report.robust.two_view.best()->cam2_from_cam1.rotation);
+  EXPECT_LT(RotationAngleBetween(pose.rotation, c.cam2_from_cam1.rotation), 0.5 * M_PI / 180.0);
+  EXPECT_NEAR(pose.translation.norm(), c.cam2_from_cam1.translation.norm(), 0.1 * c.cam2_from_cam1.translation.norm());
+  EXPECT_EQ(report.refinement.num_inliers, report.robust.num_inliers);
+  EXPECT_TRUE(RunRobustTrial(c, RefinedRelativePoseOptions(), seed).success);
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;

@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <utility>
 
+#include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/pose/angular_error.h"
+#include "ncsfm/ransac/relative_pose_estimator.h"
+#include "ncsfm/refine/pose_covariance.h"
 
 namespace ncsfm {
 namespace {
@@ -17,6 +20,49 @@ constexpr uint64_t kRansacRunSeedStep = 0x9E3779B97F4A7C15ULL;
 double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, const Ray& ray1, const Ray& ray2) {
   return camera_class == CameraClass::kCentralInfinite ? UnsignedAngularGap(cam2_from_cam1, ray1, ray2)
                                                        : AngularError(cam2_from_cam1, ray1, ray2);
+}
+
+// x-slit-finite-infinite: whether refinement ended in the coincident-planes valley and the robust estimate did
+// not. In the valley: R n1 = +-n2 within kPushbroomCoincidentPlanesRad (where refinement reports the rotation
+// about n2 and the translation across it as undetermined, refine_relative_pose.h), or RANSAC's own check
+// (RelativePoseEstimator::IsModelDegenerate: within 1 deg of it and explaining too many shuffled pairs).
+bool RefinementSlidIntoValley(const RobustRelativePoseReport& robust, const std::vector<Ray>& rays1,
+                              const std::vector<Ray>& rays2, double max_error, const InlierRefinementReport& refined) {
+  const CanonicalFrame& f1 = robust.two_view.classification1.frame;
+  const CanonicalFrame& f2 = robust.two_view.classification2.frame;
+  std::vector<Ray> can1, can2;
+  can1.reserve(rays1.size());
+  can2.reserve(rays2.size());
+  for (const Ray& r : rays1) can1.push_back(r.Transformed(f1.canonical_from_local));
+  for (const Ray& r : rays2) can2.push_back(r.Transformed(f2.canonical_from_local));
+  RelativePoseEstimator estimator(CameraClass::kXSlitFiniteInfinite, LinearRelativePoseOptions(), f1, f2,
+                                  std::move(can1), std::move(can2));
+  estimator.set_degeneracy_threshold(max_error);
+  // Plane normals in the local frames (canonical n_c = (0, -W, 1) / |.|, canonical_frame.h).
+  const Eigen::Vector3d n1 = f1.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -f1.w, 1.0).normalized();
+  const Eigen::Vector3d n2 = f2.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -f2.w, 1.0).normalized();
+  auto in_valley = [&](const Rigid3d& pose) {
+    return XSlitInfinitePlanesCoincide(pose, n1, n2) || estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, f1, f2));
+  };
+  return in_valley(refined.cam2_from_cam1) && !in_valley(robust.two_view.best()->cam2_from_cam1);
+}
+
+// Keeps the robust estimate unrefined (see EstimateRelativePoseRefined).
+void KeepRobustEstimate(const RobustRelativePoseReport& robust, double slid_baseline, InlierRefinementReport* report) {
+  InlierRefinementReport kept;
+  kept.cam2_from_cam1 = robust.two_view.best()->cam2_from_cam1;
+  kept.refine_status = Status(
+      StatusCode::kDegenerate,
+      "refinement slid into the coincident-planes valley of the x-slit-finite-infinite class (R n1 = +-n2, |t| = " +
+          std::to_string(slid_baseline) + " against " +
+          std::to_string(kept.cam2_from_cam1.translation.norm()) +
+          " for the robust estimate; that pose explains pairs that cannot correspond): the robust estimate is kept, "
+          "unrefined");
+  kept.num_refinement_rounds = report->num_refinement_rounds;
+  kept.inlier_mask = robust.inlier_mask;
+  kept.num_inliers = robust.num_inliers;
+  kept.angular_errors_rad = robust.angular_errors_rad;
+  *report = std::move(kept);
 }
 
 }  // namespace
@@ -149,6 +195,10 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
     }
     RefineRelativePoseOnInliers(refine, rays1, rays2, r.robust.two_view.camera_class,
                                 r.robust.two_view.best()->cam2_from_cam1, r.robust.inlier_mask, &r.refinement);
+    if (r.robust.two_view.camera_class == CameraClass::kXSlitFiniteInfinite && r.refinement.refined &&
+        RefinementSlidIntoValley(r.robust, rays1, rays2, refine.max_error, r.refinement)) {
+      KeepRobustEstimate(r.robust, r.refinement.cam2_from_cam1.translation.norm(), &r.refinement);
+    }
     r.ransac_run = run;
     r.msac_score = 0.0;
     for (double e : r.refinement.angular_errors_rad) r.msac_score += std::min(e * e, max_error_sq);

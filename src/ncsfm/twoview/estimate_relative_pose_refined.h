@@ -73,6 +73,14 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // 6 failing trials of 200 (robust matrix, planar_stereo, 50% outliers, N = 100 and 1000) but made 2 others fail
 // (a wrong pose scoring better), and it doubles the time of the robust estimate: so one run by default, and two
 // are an option for callers who can spend the time (planar_stereo N = 1000 50%: 98 -> 99 of 100 trials).
+//
+// Pushbroom (x-slit-finite-infinite) data near coincident direction planes: where the gold-standard cost falls
+// towards the valley R n1 = +-n2, |t| -> inf (robust_matrix_test.cc: no minimum near the truth in some trials),
+// refinement can end there, where the rotation about n2 and the translation across it are undetermined. If it
+// ends in that valley (R n1 = +-n2 within kPushbroomCoincidentPlanesRad, or explaining shuffled pairs:
+// RelativePoseEstimator::IsModelDegenerate) and the robust estimate does not, the robust estimate is kept
+// unrefined: refinement.refined is false and refinement.refine_status is kDegenerate with the reason (robust
+// matrix, pushbroom N = 100, 30%: 97 -> 98 of 100 trials).
 struct RefinedRelativePoseOptions {
   RobustRelativePoseOptions robust;
   RefineOptions refine;
