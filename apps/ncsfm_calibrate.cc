@@ -404,8 +404,21 @@ int main(int argc, char** argv) {
   unsigned unobservable = best.unobservable;
   if (FLAGS_refine) {
     const auto refine_start = std::chrono::steady_clock::now();
-    const Refinement refined = RefineOnInliers(data, inlier_mask, tv.camera_class, pose);
+    Refinement refined = RefineOnInliers(data, inlier_mask, tv.camera_class, pose);
     refine_message = refined.message;
+    // Pushbroom data: a refinement that ended in the coincident-planes valley, from a start that is not in it, is
+    // not kept (estimate_relative_pose_refined.h).
+    if (refined.report.refined &&
+        ncsfm::RefinedIntoCoincidentPlanesValley(tv.classification1.frame, tv.classification2.frame, data.rays1,
+                                                 data.rays2, FLAGS_threshold_deg / kRadToDeg, pose,
+                                                 refined.report.cam2_from_cam1)) {
+      refined.report.refined = false;
+      refine_message =
+          "refinement slid into the coincident-planes valley of the x-slit-finite-infinite class (R n1 = +-n2, |t| = " +
+          std::to_string(refined.report.cam2_from_cam1.translation.norm()) +
+          "; that pose explains pairs that cannot correspond): the linear estimate is kept";
+      LOG(WARNING) << refine_message;
+    }
     if (refined.report.refined) {
       pose = refined.report.cam2_from_cam1;
       unobservable |= refined.report.refinement.unobservable;

@@ -22,31 +22,6 @@ double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, c
                                                        : AngularError(cam2_from_cam1, ray1, ray2);
 }
 
-// x-slit-finite-infinite: whether refinement ended in the coincident-planes valley and the robust estimate did
-// not. In the valley: R n1 = +-n2 within kPushbroomCoincidentPlanesRad (where refinement reports the rotation
-// about n2 and the translation across it as undetermined, refine_relative_pose.h), or RANSAC's own check
-// (RelativePoseEstimator::IsModelDegenerate: within 1 deg of it and explaining too many shuffled pairs).
-bool RefinementSlidIntoValley(const RobustRelativePoseReport& robust, const std::vector<Ray>& rays1,
-                              const std::vector<Ray>& rays2, double max_error, const InlierRefinementReport& refined) {
-  const CanonicalFrame& f1 = robust.two_view.classification1.frame;
-  const CanonicalFrame& f2 = robust.two_view.classification2.frame;
-  std::vector<Ray> can1, can2;
-  can1.reserve(rays1.size());
-  can2.reserve(rays2.size());
-  for (const Ray& r : rays1) can1.push_back(r.Transformed(f1.canonical_from_local));
-  for (const Ray& r : rays2) can2.push_back(r.Transformed(f2.canonical_from_local));
-  RelativePoseEstimator estimator(CameraClass::kXSlitFiniteInfinite, LinearRelativePoseOptions(), f1, f2,
-                                  std::move(can1), std::move(can2));
-  estimator.set_degeneracy_threshold(max_error);
-  // Plane normals in the local frames (canonical n_c = (0, -W, 1) / |.|, canonical_frame.h).
-  const Eigen::Vector3d n1 = f1.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -f1.w, 1.0).normalized();
-  const Eigen::Vector3d n2 = f2.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -f2.w, 1.0).normalized();
-  auto in_valley = [&](const Rigid3d& pose) {
-    return XSlitInfinitePlanesCoincide(pose, n1, n2) || estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, f1, f2));
-  };
-  return in_valley(refined.cam2_from_cam1) && !in_valley(robust.two_view.best()->cam2_from_cam1);
-}
-
 // Keeps the robust estimate unrefined (see EstimateRelativePoseRefined).
 void KeepRobustEstimate(const RobustRelativePoseReport& robust, double slid_baseline, InlierRefinementReport* report) {
   InlierRefinementReport kept;
@@ -167,6 +142,34 @@ bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
   return r.IsValid(error);
 }
 
+bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const CanonicalFrame& frame2,
+                                       const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
+                                       const Rigid3d& start, const Rigid3d& refined) {
+  if (frame1.camera_class != CameraClass::kXSlitFiniteInfinite ||
+      frame2.camera_class != CameraClass::kXSlitFiniteInfinite || rays1.size() != rays2.size() ||
+      !(max_error > 0.0)) {
+    return false;
+  }
+  std::vector<Ray> can1, can2;
+  can1.reserve(rays1.size());
+  can2.reserve(rays2.size());
+  for (const Ray& r : rays1) can1.push_back(r.Transformed(frame1.canonical_from_local));
+  for (const Ray& r : rays2) can2.push_back(r.Transformed(frame2.canonical_from_local));
+  RelativePoseEstimator estimator(CameraClass::kXSlitFiniteInfinite, LinearRelativePoseOptions(), frame1, frame2,
+                                  std::move(can1), std::move(can2));
+  estimator.set_degeneracy_threshold(max_error);
+  // Plane normals in the local frames (canonical n_c = (0, -W, 1) / |.|, canonical_frame.h).
+  const Eigen::Vector3d n1 =
+      frame1.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -frame1.w, 1.0).normalized();
+  const Eigen::Vector3d n2 =
+      frame2.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -frame2.w, 1.0).normalized();
+  auto in_valley = [&](const Rigid3d& pose) {
+    return XSlitInfinitePlanesCoincide(pose, n1, n2) ||
+           estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, frame1, frame2));
+  };
+  return in_valley(refined) && !in_valley(start);
+}
+
 Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
                                    const std::vector<Ray>& rays2, RefinedRelativePoseReport* report) {
   *report = RefinedRelativePoseReport();
@@ -195,8 +198,10 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
     }
     RefineRelativePoseOnInliers(refine, rays1, rays2, r.robust.two_view.camera_class,
                                 r.robust.two_view.best()->cam2_from_cam1, r.robust.inlier_mask, &r.refinement);
-    if (r.robust.two_view.camera_class == CameraClass::kXSlitFiniteInfinite && r.refinement.refined &&
-        RefinementSlidIntoValley(r.robust, rays1, rays2, refine.max_error, r.refinement)) {
+    if (r.refinement.refined &&
+        RefinedIntoCoincidentPlanesValley(r.robust.two_view.classification1.frame,
+                                          r.robust.two_view.classification2.frame, rays1, rays2, refine.max_error,
+                                          r.robust.two_view.best()->cam2_from_cam1, r.refinement.cam2_from_cam1)) {
       KeepRobustEstimate(r.robust, r.refinement.cam2_from_cam1.translation.norm(), &r.refinement);
     }
     r.ransac_run = run;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ncsfm/classify/camera_class.h"
+#include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/refine/refine_relative_pose.h"
@@ -58,6 +59,20 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
                                    const Rigid3d& initial_cam2_from_cam1, const std::vector<char>& initial_inlier_mask,
                                    InlierRefinementReport* report);
 
+// Pushbroom (x-slit-finite-infinite) data near coincident direction planes: where the gold-standard cost falls
+// towards the valley R n1 = +-n2, |t| -> inf (robust_matrix_test.cc: no minimum near the truth in some trials),
+// refinement can end there, where the rotation about n2 and the translation across it are undetermined. True if
+// both frames are x-slit-finite-infinite and `refined` lies in that valley (R n1 = +-n2 within
+// kPushbroomCoincidentPlanesRad, refine/pose_covariance.h, or explaining shuffled pairs:
+// RelativePoseEstimator::IsModelDegenerate) while `start` does not; false for every other class. Used by
+// EstimateRelativePoseRefined and ncsfm_calibrate to keep the start then (robust matrix, pushbroom N = 100, 30%
+// outliers: 97 -> 98 of 100 trials). frame1, frame2: each view's canonical frame (RayClassification::frame);
+// rays and poses (cam2_from_cam1, X2 = R X1 + t) in the caller's local frames; max_error: RANSAC's inlier
+// threshold (radians).
+bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const CanonicalFrame& frame2,
+                                       const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
+                                       const Rigid3d& start, const Rigid3d& refined);
+
 // ncsfm's robust two-view pipeline with refinement (issue 5): EstimateRelativePoseRobust (class detection,
 // canonical frames, LO-MSAC, linear fit on the inliers), then RefineRelativePoseOnInliers from its best
 // candidate and inliers, with the same threshold (options.robust.ransac.max_error).
@@ -74,13 +89,9 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // (a wrong pose scoring better), and it doubles the time of the robust estimate: so one run by default, and two
 // are an option for callers who can spend the time (planar_stereo N = 1000 50%: 98 -> 99 of 100 trials).
 //
-// Pushbroom (x-slit-finite-infinite) data near coincident direction planes: where the gold-standard cost falls
-// towards the valley R n1 = +-n2, |t| -> inf (robust_matrix_test.cc: no minimum near the truth in some trials),
-// refinement can end there, where the rotation about n2 and the translation across it are undetermined. If it
-// ends in that valley (R n1 = +-n2 within kPushbroomCoincidentPlanesRad, or explaining shuffled pairs:
-// RelativePoseEstimator::IsModelDegenerate) and the robust estimate does not, the robust estimate is kept
-// unrefined: refinement.refined is false and refinement.refine_status is kDegenerate with the reason (robust
-// matrix, pushbroom N = 100, 30%: 97 -> 98 of 100 trials).
+// Pushbroom (x-slit-finite-infinite) data: if refinement ends in the coincident-planes valley and the robust
+// estimate does not (RefinedIntoCoincidentPlanesValley above), the robust estimate is kept unrefined:
+// refinement.refined is false and refinement.refine_status is kDegenerate with the reason.
 struct RefinedRelativePoseOptions {
   RobustRelativePoseOptions robust;
   RefineOptions refine;
