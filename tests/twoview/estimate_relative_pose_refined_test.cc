@@ -191,6 +191,25 @@ TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesVall
   EXPECT_TRUE(RunRobustTrial(c, RefinedRelativePoseOptions(), seed).success);
 }
 
+// Robust matrix, pushbroom N = 100, 50% outliers, trial 68: refinement from the robust estimate (0.37 deg from
+// coincident planes, |t| 22% long) went along the valley (0.017 deg, |t| 18x the truth, direction 83 deg off)
+// without reaching the 1e-4 rad of coincidence; the slide itself (planes 21x closer, |t| 15x longer) keeps the
+// robust estimate. The trial still fails (direction 28 deg off): the truth's neighbourhood has no minimum.
+TEST(EstimateRelativePoseRefined, PushbroomSlideAlongTheValleyKeepsTheRobustEstimate) {
+  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.5, 68);
+  RobustCase c;
+  std::string error;
+  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.5, seed, &c, &error)) << error;
+  RefinedRelativePoseOptions options;
+  options.robust.ransac.random_seed = seed;
+  RefinedRelativePoseReport report;
+  ASSERT_TRUE(EstimateRelativePoseRefined(options, c.rays1, c.rays2, &report).ok());
+  EXPECT_FALSE(report.refinement.refined);
+  EXPECT_EQ(report.refinement.refine_status.code(), StatusCode::kDegenerate);
+  EXPECT_EQ(report.refinement.cam2_from_cam1.translation, report.robust.two_view.best()->cam2_from_cam1.translation);
+  EXPECT_LT(report.refinement.cam2_from_cam1.translation.norm(), 2.0 * c.cam2_from_cam1.translation.norm());
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;

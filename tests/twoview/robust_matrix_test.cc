@@ -103,8 +103,8 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 // (ransac/relative_pose_estimator.cc, SpreadStarts) pushbroom N=100 went to 97 (30%: 25, 39, 55 fail as above;
 // 76 passes) and 99 (50%: trial 68 fails), so N=100 50% runs in CTest now. Then with the pipeline keeping the
 // robust estimate when refinement ends in the coincident-planes valley (twoview/estimate_relative_pose_refined.h)
-// trial 39 passes (30%: 98); trial 25's robust estimate is 1.27 deg off, and trial 68's refinement stops at |t|
-// 18x the truth, short of the valley's tests (0.5 deg, direction 83 deg off).
+// trial 39 passes (30%: 98); trial 25's robust estimate is 1.27 deg off, and trial 68's, kept in place of a
+// refinement that slid to |t| 18x the truth, is 28 deg off in direction and 22% long.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
   const bool n100 = c.num_correspondences == 100, fifty = c.outlier_ratio > 0.4;

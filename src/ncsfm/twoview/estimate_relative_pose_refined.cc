@@ -13,6 +13,10 @@
 namespace ncsfm {
 namespace {
 
+// A pushbroom refinement that brought the direction planes this many times closer to coincidence and made |t|
+// this many times longer has slid along the coincident-planes valley (RefinedIntoCoincidentPlanesValley).
+constexpr double kValleySlideFactor = 5.0;
+
 // Seed offset between RANSAC runs (RefinedRelativePoseOptions::num_ransac_runs): odd, so runs differ.
 constexpr uint64_t kRansacRunSeedStep = 0x9E3779B97F4A7C15ULL;
 
@@ -167,7 +171,16 @@ bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const Canon
     return XSlitInfinitePlanesCoincide(pose, n1, n2) ||
            estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, frame1, frame2));
   };
-  return in_valley(refined) && !in_valley(start);
+  if (in_valley(start)) return false;
+  if (in_valley(refined)) return true;
+  // Along the valley: the planes closed in and |t| grew, each by kValleySlideFactor or more.
+  auto coincidence_angle = [&](const Rigid3d& pose) {
+    return std::acos(std::min(1.0, std::abs((pose.rotation * n1).dot(n2))));
+  };
+  const double a_start = coincidence_angle(start), a_refined = coincidence_angle(refined);
+  return a_refined < RelativePoseEstimator::kCoincidentPlanesGateRad &&
+         a_refined * kValleySlideFactor <= a_start &&
+         refined.translation.norm() >= kValleySlideFactor * start.translation.norm();
 }
 
 Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,

@@ -64,11 +64,12 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // refinement can end there, where the rotation about n2 and the translation across it are undetermined. True if
 // both frames are x-slit-finite-infinite and `refined` lies in that valley (R n1 = +-n2 within
 // kPushbroomCoincidentPlanesRad, refine/pose_covariance.h, or explaining shuffled pairs:
-// RelativePoseEstimator::IsModelDegenerate) while `start` does not; false for every other class. Used by
-// EstimateRelativePoseRefined and ncsfm_calibrate to keep the start then (robust matrix, pushbroom N = 100, 30%
-// outliers: 97 -> 98 of 100 trials). frame1, frame2: each view's canonical frame (RayClassification::frame);
-// rays and poses (cam2_from_cam1, X2 = R X1 + t) in the caller's local frames; max_error: RANSAC's inlier
-// threshold (radians).
+// RelativePoseEstimator::IsModelDegenerate), or has slid along it (within 1 deg of coincidence, the angle to it at
+// least 5x smaller and |t| at least 5x longer than at `start`), while `start` is not in it; false for every
+// other class. Used by EstimateRelativePoseRefined and ncsfm_calibrate to keep the start then (robust matrix,
+// pushbroom N = 100, 30% outliers: 97 -> 98 of 100 trials). frame1, frame2: each view's canonical frame
+// (RayClassification::frame); rays and poses (cam2_from_cam1, X2 = R X1 + t) in the caller's local frames;
+// max_error: RANSAC's inlier threshold (radians).
 bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const CanonicalFrame& frame2,
                                        const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
                                        const Rigid3d& start, const Rigid3d& refined);
