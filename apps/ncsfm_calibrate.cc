@@ -414,9 +414,9 @@ int main(int argc, char** argv) {
                                                  refined.report.cam2_from_cam1)) {
       refined.report.refined = false;
       refine_message =
-          "refinement slid into the coincident-planes valley of the x-slit-finite-infinite class (R n1 = +-n2, |t| = " +
-          std::to_string(refined.report.cam2_from_cam1.translation.norm()) +
-          "; that pose explains pairs that cannot correspond): the linear estimate is kept";
+          "refinement went into the coincident-planes valley of the x-slit-finite-infinite class (towards R n1 = "
+          "+-n2 and |t| -> inf, where the rotation about n2 and the translation across it are undetermined; |t| = " +
+          std::to_string(refined.report.cam2_from_cam1.translation.norm()) + "): the linear estimate is kept";
       LOG(WARNING) << refine_message;
     }
     if (refined.report.refined) {

@@ -62,6 +62,12 @@ bool CanonicalFrameXSlitInfinite(const PluckerLine& slit_a, const Eigen::Vector3
 // Non-central: identity.
 CanonicalFrame CanonicalFrameNonCentral();
 
+// X-slit-finite-infinite: the unit normal of the plane the ray directions are parallel to (the infinite slit
+// (0, n)), in the canonical frame: n_c = (0, -W, 1) / sqrt(1 + W^2), from frame.w.
+inline Eigen::Vector3d XSlitInfinitePlaneNormalCanonical(const CanonicalFrame& frame) {
+  return Eigen::Vector3d(0.0, -frame.w, 1.0).normalized();
+}
+
 // The relative pose in the local frames from the one in the canonical frames (MATH.md §6):
 //   local cam2_from_cam1 = C2^-1 * canonical cam2_from_cam1 * C1, with C_i = canonical_from_local of view i.
 inline Rigid3d LocalPoseFromCanonical(const Rigid3d& canonical_cam2_from_cam1, const CanonicalFrame& view1,

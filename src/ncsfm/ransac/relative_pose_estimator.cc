@@ -146,11 +146,10 @@ RelativePoseEstimator::RelativePoseEstimator(CameraClass camera_class, const Lin
     if (extent_ > 0.0) max_baseline_ = kMaxBaselineToCameraExtent * extent_;
   }
   if (camera_class_ == CameraClass::kXSlitFiniteInfinite && rays1_.size() > 1) {
-    // Canonical x-slit-finite-infinite frames: the infinite slit is n_c = (0, -W, 1) / |.| (canonical_frame.h).
-    plane_normal1_ = Eigen::Vector3d(0.0, -frame1_.w, 1.0).normalized();
-    plane_normal2_ = Eigen::Vector3d(0.0, -frame2_.w, 1.0).normalized();
-    // Fixed pairs of different correspondences, spread over the data: i -> (i + offset) mod n for a few
-    // offsets coprime-ish to n (never i itself).
+    plane_normal1_ = XSlitInfinitePlaneNormalCanonical(frame1_);
+    plane_normal2_ = XSlitInfinitePlaneNormalCanonical(frame2_);
+    // Fixed pairs of different correspondences: i spread evenly over the data, j = i + an offset in [1, n - 1]
+    // that changes with k (so never i itself).
     const int n = static_cast<int>(rays1_.size());
     const int num = std::min(kNumShuffledPairs, n);
     for (int k = 0; k < num; ++k) {

@@ -32,11 +32,10 @@ void KeepRobustEstimate(const RobustRelativePoseReport& robust, double slid_base
   kept.cam2_from_cam1 = robust.two_view.best()->cam2_from_cam1;
   kept.refine_status = Status(
       StatusCode::kDegenerate,
-      "refinement slid into the coincident-planes valley of the x-slit-finite-infinite class (R n1 = +-n2, |t| = " +
-          std::to_string(slid_baseline) + " against " +
-          std::to_string(kept.cam2_from_cam1.translation.norm()) +
-          " for the robust estimate; that pose explains pairs that cannot correspond): the robust estimate is kept, "
-          "unrefined");
+      "refinement went into the coincident-planes valley of the x-slit-finite-infinite class (towards R n1 = +-n2 "
+      "and |t| -> inf, where the rotation about n2 and the translation across it are undetermined; |t| = " +
+          std::to_string(slid_baseline) + " against " + std::to_string(kept.cam2_from_cam1.translation.norm()) +
+          " for the robust estimate): the robust estimate is kept, unrefined");
   kept.num_refinement_rounds = report->num_refinement_rounds;
   kept.inlier_mask = robust.inlier_mask;
   kept.num_inliers = robust.num_inliers;
@@ -162,11 +161,11 @@ bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const Canon
   RelativePoseEstimator estimator(CameraClass::kXSlitFiniteInfinite, LinearRelativePoseOptions(), frame1, frame2,
                                   std::move(can1), std::move(can2));
   estimator.set_degeneracy_threshold(max_error);
-  // Plane normals in the local frames (canonical n_c = (0, -W, 1) / |.|, canonical_frame.h).
+  // Plane normals in the local frames.
   const Eigen::Vector3d n1 =
-      frame1.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -frame1.w, 1.0).normalized();
+      frame1.canonical_from_local.rotation.transpose() * XSlitInfinitePlaneNormalCanonical(frame1);
   const Eigen::Vector3d n2 =
-      frame2.canonical_from_local.rotation.transpose() * Eigen::Vector3d(0.0, -frame2.w, 1.0).normalized();
+      frame2.canonical_from_local.rotation.transpose() * XSlitInfinitePlaneNormalCanonical(frame2);
   auto in_valley = [&](const Rigid3d& pose) {
     return XSlitInfinitePlanesCoincide(pose, n1, n2) ||
            estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, frame1, frame2));
