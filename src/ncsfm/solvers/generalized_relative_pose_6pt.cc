@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -240,7 +241,14 @@ bool Polish(const Columns<Rows>& d, Rigid3d* pose, Eigen::Matrix<double, Rows, 1
   Eigen::Matrix<double, Rows, 6> J_next;
   FullSystem(d, *pose, r, J);
   for (int it = 0; it < kPolishIterations; ++it) {
-    const Eigen::Matrix<double, 6, 1> step = J->colPivHouseholderQr().solve(-*r);
+    // Square (N = 6): LU with partial pivoting, a third of a column-pivoted QR's cost; a step that does not
+    // lower |r| (near a singular root) is refused below. N > 6: least squares by QR.
+    Eigen::Matrix<double, 6, 1> step;
+    if constexpr (Rows == kMinimal) {
+      step = J->partialPivLu().solve(-*r);
+    } else {
+      step = J->colPivHouseholderQr().solve(-*r);
+    }
     if (!step.allFinite()) return false;
     Rigid3d next(ExpSO3(step.head<3>()) * pose->rotation, pose->translation + step.tail<3>());
     FullSystem(d, next, &r_next, &J_next);
