@@ -191,6 +191,33 @@ TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesVall
   EXPECT_TRUE(RunRobustTrial(c, RefinedRelativePoseOptions(), seed).success);
 }
 
+// The same trial, refined directly (RefineRelativePoseOnInliers): the solver stops once the planes of the two
+// views' ray directions coincide (refine_relative_pose.cc, CoincidentPlanesStop) instead of iterating on along the
+// valley, and says so; the pose is reported with the rotation about n2 and the translation across it undetermined.
+TEST(EstimateRelativePoseRefined, PushbroomRefinementStopsAtCoincidentPlanes) {
+  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.3, 39);
+  RobustCase c;
+  std::string error;
+  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.3, seed, &c, &error)) << error;
+  RobustRelativePoseOptions robust_options;
+  robust_options.ransac.random_seed = seed;
+  RobustRelativePoseReport robust;
+  ASSERT_TRUE(EstimateRelativePoseRobust(robust_options, c.rays1, c.rays2, &robust).ok());
+  InlierRefinementOptions options;
+  options.max_error = robust_options.ransac.max_error;
+  InlierRefinementReport report;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(options, c.rays1, c.rays2, robust.two_view.camera_class,
+                                          robust.two_view.best()->cam2_from_cam1, robust.inlier_mask, &report)
+                  .ok());
+  ASSERT_TRUE(report.refined) << report.refine_status.message();
+  EXPECT_NE(report.refinement.message.find("stopped at R n1 = +-n2"), std::string::npos) << report.refinement.message;
+  EXPECT_NE(report.refinement.unobservable & kRotationAboutInfiniteAxis, 0u);
+  EXPECT_NE(report.refinement.unobservable & kTranslationTransverse, 0u);
+  std::printf("[ refined  ] stopped at coincidence after %d iterations, |t| %.3g (truth %.3g)\n",
+              report.refinement.num_iterations, report.cam2_from_cam1.translation.norm(),
+              c.cam2_from_cam1.translation.norm());
+}
+
 // Robust matrix, pushbroom N = 100, 50% outliers, trial 68: refinement from the robust estimate (0.37 deg from
 // coincident planes, |t| 22% long) went along the valley (0.017 deg, |t| 18x the truth, direction 83 deg off)
 // without reaching the 1e-4 rad of coincidence; the slide itself (planes 21x closer, |t| 15x longer) keeps the

@@ -274,6 +274,31 @@ Status MakeWorkingFrames(const std::vector<Ray>& rays1, const std::vector<Ray>& 
   return Status::Ok();
 }
 
+// Pushbroom (x-slit finite + infinite): stops the solver once R n1 = +-n2 (XSlitInfinitePlanesCoincide, in the
+// working frames). There the rotation about n2 and the translation across it are undetermined (the result
+// reports them so), and the gold-standard cost can keep falling towards |t| -> inf along that valley: iterating
+// on only moves |t| (robust preset, pushbroom N = 1000, 0% outliers, trial 2: 2 s of three 100-iteration rounds
+// to |t| 460 for 0.75).
+class CoincidentPlanesStop : public ceres::IterationCallback {
+ public:
+  CoincidentPlanesStop(const double* pose, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2)
+      : pose_(pose), n1_(n1), n2_(n2) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& /*summary*/) override {
+    const Eigen::Matrix3d r = Eigen::Map<const Eigen::Quaterniond>(pose_).normalized().toRotationMatrix();
+    if (XSlitInfinitePlanesCoincide(Rigid3d(r, Eigen::Vector3d::Zero()), n1_, n2_)) {
+      stopped_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  const double* pose_;
+  Eigen::Vector3d n1_, n2_;
+  bool stopped_ = false;
+};
+
 ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, double* pose,
                                      const std::vector<double*>& points) {
   ceres::Solver::Options solver_options;
@@ -478,13 +503,21 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   std::vector<double> residuals;
   Eigen::MatrixXd information;
   bool have_jacobian = false;
+  bool stopped_at_coincidence = false;
   double sigma = 0.0;
   out.setup_time_s = Seconds(start, Clock::now());
   for (int round = 0;; ++round) {
     problem = std::make_unique<RefinementProblem>();
     BuildProblem(options, camera_class, frames, point_scale, active, pose, &points, problem.get());
     const Clock::time_point solve_start = Clock::now();
-    ceres::Solve(SolverOptions(options, gold, pose, problem->point_blocks), &problem->problem, &summary);
+    ceres::Solver::Options solver_options = SolverOptions(options, gold, pose, problem->point_blocks);
+    CoincidentPlanesStop coincident_stop(pose, frames.d1, frames.d2);
+    if (camera_class == CameraClass::kXSlitFiniteInfinite) {
+      solver_options.update_state_every_iteration = true;  // the callback reads the pose block
+      solver_options.callbacks.push_back(&coincident_stop);
+    }
+    ceres::Solve(solver_options, &problem->problem, &summary);
+    stopped_at_coincidence = stopped_at_coincidence || coincident_stop.stopped();
     out.solve_time_s += Seconds(solve_start, Clock::now());
     if (!summary.IsSolutionUsable()) {
       return Status(StatusCode::kNoSolution,
@@ -510,6 +543,11 @@ Status RefineRelativePose(const RefineOptions& options, const std::vector<Ray>& 
   }
   out.termination_type = ceres::TerminationTypeToString(summary.termination_type);
   out.message = summary.message;
+  if (stopped_at_coincidence) {
+    out.message = "stopped at R n1 = +-n2 (the planes of the two views' ray directions in coincidence, within " +
+                  std::to_string(kPushbroomCoincidentPlanesRad) +
+                  " rad): the rotation about n2 and the translation across it are not determined there";
+  }
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.final_cost = summary.final_cost;
 
