@@ -114,7 +114,9 @@ struct RefineResult {
   // (x-slit finite + infinite) refined into R n1 = +-n2 (the planes of the two views' ray directions in
   // coincidence, pose_covariance.h: UnobservablePoseDirections), kRotationAboutInfiniteAxis |
   // kTranslationTransverse: the rotation about n2 and the translation perpendicular to it are then not
-  // determined (the covariance excludes them), whatever |t| the refinement ended at.
+  // determined (the covariance excludes them), whatever |t| the refinement ended at. The solve stops as soon as
+  // it reaches that pose (termination_type USER_SUCCESS, message saying so): the cost can keep falling there
+  // along a valley towards |t| -> inf that only moves the undetermined part.
   unsigned unobservable = 0;
   // Covariance of the refined pose (pose_covariance.h: [omega, a left rotation in the view-2 frame; dt]), zero
   // along the unobservable motions it lists (the scale for central-finite, beta, t3, t_par for central-infinite);
