@@ -109,7 +109,7 @@ struct RefineResult {
   int num_iterations = 0;              // successful + unsuccessful Ceres steps, all rounds
   bool converged = false;              // Ceres reported CONVERGENCE
   std::string termination_type;        // ceres::TerminationTypeToString
-  std::string message;                 // Ceres' summary message
+  std::string message;                 // Ceres' summary message, or why the solve was stopped
   // UnobservableComponent flags (pose/relative_pose_candidate.h): those of the class, plus, for a pushbroom
   // (x-slit finite + infinite) refined into R n1 = +-n2 (the planes of the two views' ray directions in
   // coincidence, pose_covariance.h: UnobservablePoseDirections), kRotationAboutInfiniteAxis |
