@@ -20,7 +20,8 @@ if(NOT NCSFM_ENABLE_SANITIZERS)
   set_tests_properties(apps/calibrate_large PROPERTIES LABELS "large" TIMEOUT 180
     ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp_large")
 endif()
-ncsfm_add_test(NAME ncsfm_calibrate_degenerate SRCS ncsfm_calibrate_degenerate_test.cc LINK_LIBS ncsfm_io ncsfm_testing)
+ncsfm_add_test(NAME ncsfm_calibrate_degenerate SRCS ncsfm_calibrate_degenerate_test.cc
+  LINK_LIBS ncsfm_io ncsfm_testing ncsfm_robust_matrix)
 target_compile_definitions(test_apps_ncsfm_calibrate_degenerate PRIVATE NCSFM_CALIBRATE_BIN="$<TARGET_FILE:ncsfm_calibrate>")
 add_dependencies(test_apps_ncsfm_calibrate_degenerate ncsfm_calibrate)
 set_tests_properties(apps/ncsfm_calibrate_degenerate PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")

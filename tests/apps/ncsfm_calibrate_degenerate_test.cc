@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "../twoview/degenerate_scenes.h"
+#include "data_gen/robust_matrix.h"
 #include "ncsfm/io/ray_file.h"
 #include "ncsfm/io/result_json.h"
 
@@ -187,6 +188,33 @@ TEST(CalibrateDegenerate, PoseOrStatus) {
                 0);
     }
   }
+}
+
+// Pushbroom near coincident direction planes (robust matrix, pushbroom N = 100, 30% outliers, trial 39: the
+// gold-standard cost has no minimum near the truth and refinement slides towards R n1 = n2, |t| -> inf). The
+// tool keeps the robust estimate and says why: rotation within 1 deg and |t| of the truth's order, where the
+// refinement it refused ended at |t| 65-3168 times the truth (seeds 1-3 and the trial's own). The robust
+// estimate is only RANSAC's: with seed 1, t is 9 deg off in direction.
+TEST(CalibrateDegenerate, PushbroomRefinementIntoTheValleyIsNotKept) {
+  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.3, 39);
+  RobustCase c;
+  std::string error;
+  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.3, seed, &c, &error)) << error;
+  RayCorrespondences data;
+  data.rays1 = c.rays1;
+  data.rays2 = c.rays2;
+  const std::string rays = TempDir() + "/pushbroom_valley.rays", out = TempDir() + "/pushbroom_valley.result.json";
+  ASSERT_TRUE(WriteRayFile(rays, data, &error)) << error;
+  std::filesystem::remove(out);
+  const ncsfm::Run run = Calibrate("--rays=" + rays + " --out=" + out + " --seed=1");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  CalibrationResult result;
+  ASSERT_TRUE(ReadCalibrationResult(out, &result, &error)) << error;
+  EXPECT_NE(result.message.find("coincident-planes valley"), std::string::npos) << result.message;
+  EXPECT_LT(RotationAngleBetween(result.rotation, c.cam2_from_cam1.rotation) * kRadToDeg, 1.0);
+  const double ratio = result.translation.norm() / c.cam2_from_cam1.translation.norm();
+  EXPECT_GT(ratio, 0.5) << "t = " << result.translation.transpose();
+  EXPECT_LT(ratio, 2.0) << "t = " << result.translation.transpose();
 }
 
 }  // namespace
