@@ -32,6 +32,15 @@ SyntheticWorld SphericalMirrorSeed7() {
   return world;
 }
 
+// Trial `trial` of a robust-matrix cell (data_gen/robust_matrix.h) and its seed.
+RobustCase MatrixTrial(RobustFamily family, int n, double outlier_ratio, int trial, uint64_t* seed) {
+  *seed = RobustTrialSeed(family, n, outlier_ratio, trial);
+  RobustCase c;
+  std::string error;
+  EXPECT_TRUE(MakeRobustCase(family, n, outlier_ratio, *seed, &c, &error)) << error;
+  return c;
+}
+
 // dt^T Sigma_t^-1 dt of the refined translation against the truth.
 double TranslationChi2(const RefineResult& refined, const Rigid3d& truth) {
   const Eigen::Vector3d dt = refined.cam2_from_cam1.translation - truth.translation;
@@ -138,10 +147,9 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
 // RANSAC run settles on a neighbouring consensus with two outliers in it, and its refinement stays there
 // (rotation 1.2 deg off, MSAC score 54.1 max_error^2); the second run finds the truth's consensus (score 52.0).
 TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
-  const uint64_t seed = RobustTrialSeed(RobustFamily::kPlanarStereo, 100, 0.5, 28);
-  RobustCase c;
-  std::string error;
-  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPlanarStereo, 100, 0.5, seed, &c, &error)) << error;
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 28, &seed);
+  ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions one, two;
   two.num_ransac_runs = 2;
   one.robust.ransac.random_seed = two.robust.ransac.random_seed = seed;
@@ -170,10 +178,9 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
 // R n1 = n2, |t| -> inf: robust_matrix_test.cc). Refinement from the robust estimate (0.12 deg, |t| 1% off) ended
 // there with |t| 131 times the truth; the pipeline now keeps the robust estimate and says why.
 TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesValleyKeepsTheRobustEstimate) {
-  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.3, 39);
-  RobustCase c;
-  std::string error;
-  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.3, seed, &c, &error)) << error;
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.3, 39, &seed);
+  ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions options;
   options.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport report;
@@ -195,10 +202,9 @@ TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesVall
 // views' ray directions coincide (refine_relative_pose.cc, CoincidentPlanesStop) instead of iterating on along the
 // valley, and says so; the pose is reported with the rotation about n2 and the translation across it undetermined.
 TEST(EstimateRelativePoseRefined, PushbroomRefinementStopsAtCoincidentPlanes) {
-  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.3, 39);
-  RobustCase c;
-  std::string error;
-  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.3, seed, &c, &error)) << error;
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.3, 39, &seed);
+  ASSERT_FALSE(c.rays1.empty());
   RobustRelativePoseOptions robust_options;
   robust_options.ransac.random_seed = seed;
   RobustRelativePoseReport robust;
@@ -223,10 +229,9 @@ TEST(EstimateRelativePoseRefined, PushbroomRefinementStopsAtCoincidentPlanes) {
 // without reaching the 1e-4 rad of coincidence; the slide itself (planes 21x closer, |t| 15x longer) keeps the
 // robust estimate. The trial still fails (direction 28 deg off): the truth's neighbourhood has no minimum.
 TEST(EstimateRelativePoseRefined, PushbroomSlideAlongTheValleyKeepsTheRobustEstimate) {
-  const uint64_t seed = RobustTrialSeed(RobustFamily::kPushbroom, 100, 0.5, 68);
-  RobustCase c;
-  std::string error;
-  ASSERT_TRUE(MakeRobustCase(RobustFamily::kPushbroom, 100, 0.5, seed, &c, &error)) << error;
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.5, 68, &seed);
+  ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions options;
   options.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport report;

@@ -26,8 +26,9 @@ double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, c
                                                        : AngularError(cam2_from_cam1, ray1, ray2);
 }
 
-// Keeps the robust estimate unrefined (see EstimateRelativePoseRefined).
-void KeepRobustEstimate(const RobustRelativePoseReport& robust, double slid_baseline, InlierRefinementReport* report) {
+// Keeps the robust estimate unrefined in place of *report's refinement (see EstimateRelativePoseRefined).
+void KeepRobustEstimate(const RobustRelativePoseReport& robust, InlierRefinementReport* report) {
+  const double slid_baseline = report->cam2_from_cam1.translation.norm();
   InlierRefinementReport kept;
   kept.cam2_from_cam1 = robust.two_view.best()->cam2_from_cam1;
   kept.refine_status = Status(
@@ -161,25 +162,25 @@ bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const Canon
   RelativePoseEstimator estimator(CameraClass::kXSlitFiniteInfinite, LinearRelativePoseOptions(), frame1, frame2,
                                   std::move(can1), std::move(can2));
   estimator.set_degeneracy_threshold(max_error);
-  // Plane normals in the local frames.
-  const Eigen::Vector3d n1 =
-      frame1.canonical_from_local.rotation.transpose() * XSlitInfinitePlaneNormalCanonical(frame1);
-  const Eigen::Vector3d n2 =
-      frame2.canonical_from_local.rotation.transpose() * XSlitInfinitePlaneNormalCanonical(frame2);
+  // Everything in the canonical frames, where |t| is the baseline between the slits (in a local frame it
+  // also carries the frame's offset) and the plane normals are XSlitInfinitePlaneNormalCanonical.
+  const Eigen::Vector3d n1 = XSlitInfinitePlaneNormalCanonical(frame1);
+  const Eigen::Vector3d n2 = XSlitInfinitePlaneNormalCanonical(frame2);
+  const Rigid3d start_c = CanonicalPoseFromLocal(start, frame1, frame2);
+  const Rigid3d refined_c = CanonicalPoseFromLocal(refined, frame1, frame2);
   auto in_valley = [&](const Rigid3d& pose) {
-    return XSlitInfinitePlanesCoincide(pose, n1, n2) ||
-           estimator.IsModelDegenerate(CanonicalPoseFromLocal(pose, frame1, frame2));
+    return XSlitInfinitePlanesCoincide(pose, n1, n2) || estimator.IsModelDegenerate(pose);
   };
-  if (in_valley(start)) return false;
-  if (in_valley(refined)) return true;
+  if (in_valley(start_c)) return false;
+  if (in_valley(refined_c)) return true;
   // Along the valley: the planes closed in and |t| grew, each by kValleySlideFactor or more.
   auto coincidence_angle = [&](const Rigid3d& pose) {
-    return std::acos(std::min(1.0, std::abs((pose.rotation * n1).dot(n2))));
+    const double angle = AngleBetweenVectors(pose.rotation * n1, n2);
+    return std::min(angle, M_PI - angle);
   };
-  const double a_start = coincidence_angle(start), a_refined = coincidence_angle(refined);
-  return a_refined < RelativePoseEstimator::kCoincidentPlanesGateRad &&
-         a_refined * kValleySlideFactor <= a_start &&
-         refined.translation.norm() >= kValleySlideFactor * start.translation.norm();
+  const double a_start = coincidence_angle(start_c), a_refined = coincidence_angle(refined_c);
+  return a_refined < RelativePoseEstimator::kCoincidentPlanesGateRad && a_refined * kValleySlideFactor <= a_start &&
+         refined_c.translation.norm() >= kValleySlideFactor * start_c.translation.norm();
 }
 
 Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
@@ -214,7 +215,7 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
         RefinedIntoCoincidentPlanesValley(r.robust.two_view.classification1.frame,
                                           r.robust.two_view.classification2.frame, rays1, rays2, refine.max_error,
                                           r.robust.two_view.best()->cam2_from_cam1, r.refinement.cam2_from_cam1)) {
-      KeepRobustEstimate(r.robust, r.refinement.cam2_from_cam1.translation.norm(), &r.refinement);
+      KeepRobustEstimate(r.robust, &r.refinement);
     }
     r.ransac_run = run;
     r.msac_score = 0.0;

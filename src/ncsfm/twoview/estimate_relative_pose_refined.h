@@ -65,7 +65,7 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 // both frames are x-slit-finite-infinite and `refined` lies in that valley (R n1 = +-n2 within
 // kPushbroomCoincidentPlanesRad, refine/pose_covariance.h, or explaining shuffled pairs:
 // RelativePoseEstimator::IsModelDegenerate), or has slid along it (within 1 deg of coincidence, the angle to it at
-// least 5x smaller and |t| at least 5x longer than at `start`), while `start` is not in it; false for every
+// least 5x smaller and |t| in the canonical frames at least 5x longer than at `start`), while `start` is not in it; false for every
 // other class. Used by EstimateRelativePoseRefined and ncsfm_calibrate to keep the start then (robust matrix,
 // pushbroom N = 100, 30% outliers: 97 -> 98 of 100 trials). frame1, frame2: each view's canonical frame
 // (RayClassification::frame); rays and poses (cam2_from_cam1, X2 = R X1 + t) in the caller's local frames;
