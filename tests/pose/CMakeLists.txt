@@ -5,6 +5,8 @@ ncsfm_add_test(NAME pose_from_noncentral_essential SRCS pose_from_noncentral_ess
                LINK_LIBS ncsfm_pose ncsfm_testing opengv)
 ncsfm_add_test(NAME pose_from_axial_essential SRCS pose_from_axial_essential_test.cc
                LINK_LIBS ncsfm_pose ncsfm_testing opengv)
+# The class dispatch: linear essential matrix, then pose extraction.
+ncsfm_add_test(NAME linear_relative_pose SRCS linear_relative_pose_test.cc LINK_LIBS ncsfm_pose ncsfm_testing)
 # X-slit cameras.
 ncsfm_add_test(NAME pose_from_xslit_essential SRCS pose_from_xslit_essential_test.cc
                LINK_LIBS ncsfm_pose ncsfm_testing opengv)

@@ -480,6 +480,58 @@ TEST(PoseFromXSlitEssential, UnknownWIsDegenerateForRotationsAboutE1AndE3) {
   }
 }
 
+// Finite-infinite with W known, refined from the caller's rotations instead of the scan (RANSAC's local
+// optimisation starts from its current model): from 10 deg off the truth, the truth (noiseless); under
+// MATH.md's noise, from the truth, the scan's best candidate; a start that is not a rotation is rejected.
+TEST(PoseFromXSlitEssential, FiniteInfiniteRefinesFromGivenStartRotations) {
+  Random rng(31);
+  int same_as_scan = 0;
+  constexpr int kTrials = 40;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const SyntheticScene clean = MakeSyntheticScene(SceneOptions(Mode::kFiniteInfiniteKnown, 100, 5100 + trial, M_PI));
+    const Rigid3d& truth = clean.canonical_cam2_from_cam1;
+    XSlitFiniteInfiniteParameters p;
+    p.w1 = p.w2 = clean.camera.W();
+    std::vector<ReducedEssential> solutions;
+    ASSERT_EQ(EssentialXSlitInfinite10pt(clean.Lines1(), clean.Lines2(), &p, &solutions), 1);
+    PoseFromXSlitEssentialOptions from_start;
+    from_start.start_rotations = {Eigen::AngleAxisd(10.0 / kRadToDeg, rng.UnitVector3()).toRotationMatrix() *
+                                  truth.rotation};
+    std::vector<RelativePoseCandidate> candidates;
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
+    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, truth.rotation) * kRadToDeg,
+              kNoiselessRotationToleranceDeg) << "trial " << trial;
+    EXPECT_LT((candidates[0].cam2_from_cam1.translation - truth.translation).norm(),
+              kNoiselessRelativeTranslationTolerance * truth.translation.norm()) << "trial " << trial;
+    // Without iterations the candidate is the start itself (the scan would have found the truth).
+    PoseFromXSlitEssentialOptions no_iterations = from_start;
+    no_iterations.max_iterations = 0;
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], no_iterations, &candidates), 0);
+    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, from_start.start_rotations[0]), 1e-12);
+
+    const SyntheticScene noisy = WithMathNoise(clean, kMathNoiseRad, 6100 + trial);
+    ASSERT_EQ(EssentialXSlitInfinite10pt(noisy.Lines1(), noisy.Lines2(), &p, &solutions), 1);
+    std::vector<RelativePoseCandidate> scanned;
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], PoseFromXSlitEssentialOptions(), &scanned), 0);
+    from_start.start_rotations = {truth.rotation};
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
+    same_as_scan += RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, scanned[0].cam2_from_cam1.rotation) <
+                        1e-8 &&
+                    std::abs(candidates[0].algebraic_residual - scanned[0].algebraic_residual) <=
+                        1e-9 * scanned[0].algebraic_residual;
+  }
+  std::printf("from the truth under noise: the scan's best candidate in %d of %d scenes\n", same_as_scan, kTrials);
+  EXPECT_GE(same_as_scan, kTrials - 2);
+
+  PoseFromXSlitEssentialOptions invalid;
+  invalid.start_rotations = {Eigen::Matrix3d::Identity(), 2.0 * Eigen::Matrix3d::Identity()};
+  std::string error;
+  EXPECT_FALSE(invalid.IsValid(&error));
+  EXPECT_NE(error.find("start_rotations[1]"), std::string::npos) << error;
+  invalid.start_rotations = {-Eigen::Matrix3d::Identity()};  // det -1
+  EXPECT_FALSE(invalid.IsValid(&error));
+}
+
 TEST(PoseFromXSlitEssential, InvalidInputIsRejected) {
   const SyntheticScene scene = MakeSyntheticScene(SceneOptions(Mode::kFiniteFiniteKnown, 30, 1, M_PI));
   std::vector<ReducedEssential> solutions;

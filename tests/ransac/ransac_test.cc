@@ -22,9 +22,9 @@ struct LineEstimator {
   bool IsSampleDegenerate(const std::vector<int>& s) const { return (points[s[0]] - points[s[1]]).norm() < 1e-12; }
   int EstimateMinimal(const std::vector<int>& s, std::vector<Model>* models) const {
     ++num_minimal_calls;
-    return EstimateNonMinimal(s, models);
+    return EstimateNonMinimal(s, Model::Zero(), models);
   }
-  int EstimateNonMinimal(const std::vector<int>& s, std::vector<Model>* models) const {
+  int EstimateNonMinimal(const std::vector<int>& s, const Model& /*current*/, std::vector<Model>* models) const {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int i : s) mean += points[i];
     mean /= s.size();

@@ -200,6 +200,27 @@ TEST(RelativePoseEstimator, PlanarDirectionClassesFindTheTruthFromSpreadStarts) 
   }
 }
 
+// Local optimisation on a pushbroom's inliers extracts the pose of the linear fit by refining from the
+// current model (not by the extraction's multi-start scan): from a model 5 deg off, a pose at noise level.
+TEST(RelativePoseEstimator, PushbroomLocalOptimisationStartsFromTheCurrentModel) {
+  Random rng(8);
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    const Problem p = MakeProblem(CameraClass::kXSlitFiniteInfinite, 1.0 / 800.0, 0.0, 700 + seed);
+    const RelativePoseEstimator estimator = MakeEstimator(p);
+    const Rigid3d& truth = p.scene.canonical_cam2_from_cam1;
+    Rigid3d current = truth;
+    current.rotation = Eigen::AngleAxisd(5.0 * kDeg, rng.UnitVector3()).toRotationMatrix() * truth.rotation;
+    current.translation *= 1.2;
+    std::vector<int> all(p.rays1.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    std::vector<Rigid3d> models;
+    ASSERT_GT(estimator.EstimateNonMinimal(all, current, &models), 0) << "seed " << seed;
+    bool found = false;
+    for (const Rigid3d& m : models) found = found || IsTruth(m, truth, 0.5 * kDeg, 0.05);
+    EXPECT_TRUE(found) << "seed " << seed;
+  }
+}
+
 // End to end on those classes: LO-MSAC with this estimator at 50% outliers and 1 px.
 TEST(RelativePoseEstimator, LoMsacRecoversThePoseAtHalfOutliers) {
   NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();

@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/pose/relative_pose_candidate.h"
@@ -20,6 +22,10 @@ namespace ncsfm {
 struct LinearRelativePoseOptions {
   // X-slits: W, Y from the frames (calibrated) or recovered from E (MATH.md §4).
   bool xslit_parameters_known = true;
+  // X-slit finite-infinite with known W: rotations (canonical cam2_from_cam1) to refine the pose from
+  // instead of the extraction's multi-start scan (PoseFromXSlitEssentialOptions::start_rotations), e.g.
+  // the current model in RANSAC's local optimisation. Empty: the scan.
+  std::vector<Eigen::Matrix3d> xslit_start_rotations;
 };
 
 Status LinearRelativePoseInCanonicalFrames(CameraClass camera_class, const LinearRelativePoseOptions& options,
@@ -27,6 +33,14 @@ Status LinearRelativePoseInCanonicalFrames(CameraClass camera_class, const Linea
                                            const std::vector<PluckerLine>& lines2, const CanonicalFrame& frame1,
                                            const CanonicalFrame& frame2, ReducedEssential* essential,
                                            std::vector<RelativePoseCandidate>* candidates);
+
+// The first step alone: the class's linear essential matrix (the first solution of its solver) without
+// pose extraction, e.g. to test a whole data set for degeneracy. Returns the solver's status (kOk,
+// kUnderdetermined, kDegenerate, kInvalidArgument).
+Status LinearEssentialInCanonicalFrames(CameraClass camera_class, const LinearRelativePoseOptions& options,
+                                        const std::vector<PluckerLine>& lines1,
+                                        const std::vector<PluckerLine>& lines2, const CanonicalFrame& frame1,
+                                        const CanonicalFrame& frame2, ReducedEssential* essential);
 
 }  // namespace ncsfm
 

@@ -453,6 +453,14 @@ int Fail(Status* status, StatusCode code, const std::string& message) {
 }  // namespace
 
 bool PoseFromXSlitEssentialOptions::IsValid(std::string* error) const {
+  for (size_t k = 0; k < start_rotations.size(); ++k) {
+    const Eigen::Matrix3d& r = start_rotations[k];
+    if (!r.allFinite() || !((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() <= 1e-6) ||
+        !(r.determinant() > 0.0)) {
+      if (error) *error = "start_rotations[" + std::to_string(k) + "] is not a rotation matrix";
+      return false;
+    }
+  }
   if (max_iterations < 0) {
     if (error) *error = "max_iterations must be >= 0, got " + std::to_string(max_iterations);
     return false;
@@ -506,7 +514,13 @@ int PoseFromXSlitEssential(const ReducedEssential& essential, const PoseFromXSli
                                       : ProjectState(projection, start.rotation, start.parameters));
     }
   } else {
-    for (const Start& start : StartsFiniteInfinite(projection, parameters, free_parameters)) {
+    std::vector<Start> starts;
+    if (!free_parameters && !options.start_rotations.empty()) {
+      for (const Eigen::Matrix3d& r : options.start_rotations) starts.push_back({r, parameters});
+    } else {
+      starts = StartsFiniteInfinite(projection, parameters, free_parameters);
+    }
+    for (const Start& start : starts) {
       State s = Refine(projection, start.rotation, start.parameters, options.max_iterations);
       // Convention for unknown W: W_i >= 0 (the sign is not observable).
       if (free_parameters && s.parameters(0) < 0.0) s = FlipView(s, 1);

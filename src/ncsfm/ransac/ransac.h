@@ -21,7 +21,9 @@ namespace ncsfm {
 //   int kMinNumSamples;                                              (static constexpr or member)
 //   size_t NumData() const;
 //   int EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
-//   int EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
+//   int EstimateNonMinimal(const std::vector<int>& sample, const Model& current,
+//                          std::vector<Model>* models) const;   // current: the model `sample` are the
+//                                                                // inliers of (a start for iterative fits)
 //   double Residual(const Model& model, int i) const;                           // datum i's residual
 //   bool IsSampleDegenerate(const std::vector<int>& sample) const;              // cheap pre-check
 // Residuals are in the units of RansacOptions::max_error (for relative pose: radians).
@@ -149,7 +151,7 @@ class LoMsac {
         const std::vector<int> inliers = inlier_indices(best_model);
         if (static_cast<int>(inliers.size()) <= s) return;
         std::vector<Model> refined;
-        if (estimator_.EstimateNonMinimal(inliers, &refined) <= 0) return;
+        if (estimator_.EstimateNonMinimal(inliers, best_model, &refined) <= 0) return;
         ++report.num_local_optimizations;
         bool improved = false;
         for (const Model& m : refined) improved = consider(m) || improved;

@@ -240,7 +240,8 @@ void RelativePoseEstimator::ResolveAxisShift(std::vector<RelativePoseCandidate>*
   }
 }
 
-int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const {
+int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, const LinearRelativePoseOptions& options,
+                                          std::vector<Model>* models) const {
   std::vector<PluckerLine> l1, l2;
   l1.reserve(sample.size());
   l2.reserve(sample.size());
@@ -250,7 +251,7 @@ int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, std::v
   }
   ReducedEssential essential;
   std::vector<RelativePoseCandidate> candidates;
-  if (!LinearRelativePoseInCanonicalFrames(camera_class_, options_, l1, l2, frame1_, frame2_, &essential,
+  if (!LinearRelativePoseInCanonicalFrames(camera_class_, options, l1, l2, frame1_, frame2_, &essential,
                                            &candidates)
            .ok()) {
     return 0;
@@ -294,14 +295,18 @@ int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, boo
 
 int RelativePoseEstimator::EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
   models->clear();
-  if (solver_ == MinimalSolver::kLinear) return EstimateLinear(sample, models);
+  if (solver_ == MinimalSolver::kLinear) return EstimateLinear(sample, options_, models);
   return EstimateWithPoses(sample, /*minimal=*/true, models);
 }
 
-int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
+int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, const Model& current,
+                                              std::vector<Model>* models) const {
   models->clear();
   if (solver_ == MinimalSolver::kLinear || static_cast<int>(sample.size()) >= MinimalCorrespondences(camera_class_)) {
-    return EstimateLinear(sample, models);
+    if (camera_class_ != CameraClass::kXSlitFiniteInfinite) return EstimateLinear(sample, options_, models);
+    LinearRelativePoseOptions options = options_;
+    options.xslit_start_rotations.assign(1, ProjectToSO3(current.rotation));
+    return EstimateLinear(sample, options, models);
   }
   return EstimateWithPoses(sample, /*minimal=*/false, models);
 }

@@ -55,7 +55,10 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // Local optimisation (EstimateNonMinimal) solves by the class's LINEAR least squares on the inliers,
 // which keeps every class on its most specific, best-conditioned model; below the linear minimal count
 // it falls back to the six-point least squares (non-central classes) or the five-point solver
-// (central-finite).
+// (central-finite). The x-slit-finite-infinite pose is extracted from that linear fit by refining from
+// the current model's rotation instead of the extraction's multi-start scan (which was 22% of a pushbroom
+// run's instructions; robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same
+// successes and failing trials in all four pushbroom cells of 100 trials).
 //
 // Measured (bench/minimal_solvers_benchmark.cc, BM_Ransac50: N = 100, 50% outliers, 1 px, R up to
 // 120 deg, 9-46 seeded problems per class; CPU time per problem, success = rotation < 1 deg and |dt| <
@@ -135,7 +138,9 @@ class RelativePoseEstimator {
   // sample points in front.
   int EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
   // Least squares on the sample (linear, or the fallbacks above); the same candidate selection.
-  int EstimateNonMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
+  // `current` (the model whose inliers the sample is) is where the x-slit-finite-infinite pose extraction
+  // starts its refinement instead of its multi-start scan.
+  int EstimateNonMinimal(const std::vector<int>& sample, const Model& current, std::vector<Model>* models) const;
   // Angular error (radians) of correspondence i. Orthographic cameras (central-infinite) observe no
   // depth (beta, t3 and t_parallel are free, MATH.md §5), so there the residual is the distance between
   // the two rays divided by their larger |depth|: the angle the gap subtends, without cheirality.
@@ -151,7 +156,8 @@ class RelativePoseEstimator {
                        std::vector<Model>* models) const;
   // Coincident axes (see the class comment); may append candidates.
   void ResolveAxisShift(std::vector<RelativePoseCandidate>* candidates) const;
-  int EstimateLinear(const std::vector<int>& sample, std::vector<Model>* models) const;
+  int EstimateLinear(const std::vector<int>& sample, const LinearRelativePoseOptions& options,
+                     std::vector<Model>* models) const;
   int EstimateWithPoses(const std::vector<int>& sample, bool minimal, std::vector<Model>* models) const;
 
   CameraClass camera_class_;

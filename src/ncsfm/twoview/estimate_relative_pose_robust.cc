@@ -44,12 +44,12 @@ Status EstimateRelativePoseRobust(const RobustRelativePoseOptions& options, cons
   linear.xslit_parameters_known = options.two_view.xslit_parameters_known;
   // If the linear system of ALL correspondences is degenerate, so is every sample's (a subset's null
   // space contains the whole set's), and RANSAC could only spend max_iterations to fail without saying
-  // why: report the degeneracy at once.
+  // why: report the degeneracy at once (the matrix alone: poses from all data, outliers included, would
+  // be discarded, and the x-slit-finite-infinite extraction's multi-start scan costs ~4% of its RANSAC).
   {
     ReducedEssential all_essential;
-    std::vector<RelativePoseCandidate> all_candidates;
-    const Status all = LinearRelativePoseInCanonicalFrames(tv.camera_class, linear, lines1, lines2, f1, f2,
-                                                           &all_essential, &all_candidates);
+    const Status all = LinearEssentialInCanonicalFrames(tv.camera_class, linear, lines1, lines2, f1, f2,
+                                                        &all_essential);
     if (all.code() == StatusCode::kDegenerate) {
       return fail(Status(StatusCode::kDegenerate, "all " + std::to_string(lines1.size()) + " correspondences: " +
                                                       all.message()));
