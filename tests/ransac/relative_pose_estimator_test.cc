@@ -221,6 +221,27 @@ TEST(RelativePoseEstimator, PushbroomLocalOptimisationStartsFromTheCurrentModel)
   }
 }
 
+// Below the linear minimal count (x-slit 13, non-central 17) local optimisation runs the six-point least
+// squares from the current model: noiseless inliers and a model 3 deg off give back the truth.
+TEST(RelativePoseEstimator, LocalOptimisationBelowTheLinearMinimumStartsFromTheCurrentModel) {
+  Random rng(9);
+  for (CameraClass c : {CameraClass::kXSlitFiniteFinite, CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      const Problem p = MakeProblem(c, 0.0, 0.0, 800 + seed);
+      const RelativePoseEstimator estimator = MakeEstimator(p);
+      const Rigid3d& truth = p.scene.canonical_cam2_from_cam1;
+      Rigid3d current = truth;
+      current.rotation = Eigen::AngleAxisd(3.0 * kDeg, rng.UnitVector3()).toRotationMatrix() * truth.rotation;
+      const std::vector<int> inliers = {0, 3, 7, 11, 19, 23, 31, 42, 57, 64};  // 10: below every linear minimum
+      std::vector<Rigid3d> models;
+      ASSERT_GT(estimator.EstimateNonMinimal(inliers, current, &models), 0) << CameraClassName(c) << " seed " << seed;
+      bool found = false;
+      for (const Rigid3d& m : models) found = found || IsTruth(m, truth, 1e-6, 1e-6);
+      EXPECT_TRUE(found) << CameraClassName(c) << " seed " << seed;
+    }
+  }
+}
+
 // End to end on those classes: LO-MSAC with this estimator at 50% outliers and 1 px.
 TEST(RelativePoseEstimator, LoMsacRecoversThePoseAtHalfOutliers) {
   NCSFM_SKIP_STATISTICAL_TEST_UNDER_SANITIZERS();

@@ -259,11 +259,13 @@ int RelativePoseEstimator::EstimateLinear(const std::vector<int>& sample, const 
   return SelectCandidates(sample, &candidates, models);
 }
 
-// The five- or six-point solver on the sample (minimal: the direction-aligning start alone for the six
-// points, or the spread starts of SpreadStarts; non-minimal: the six-point least squares with the
-// direction-aligning start and one fixed start set).
-int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, bool minimal,
+// The five- or six-point solver on the sample (minimal, current == nullptr: the direction-aligning start
+// alone for the six points, or the spread starts of SpreadStarts; non-minimal: the six-point least squares
+// from the current model's rotation, or for axial-finite from the direction-aligning start and one fixed
+// start set; see the header).
+int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, const Model* current,
                                              std::vector<Model>* models) const {
+  const bool minimal = current == nullptr;
   std::vector<PluckerLine> l1, l2;
   l1.reserve(sample.size());
   l2.reserve(sample.size());
@@ -279,10 +281,16 @@ int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, boo
   } else {
     const GeneralizedRelativePose6ptOptions six = SixPointOptions(minimal);
     const int num_spread = NumSpreadStarts(camera_class_);
-    const Status solved =
-        minimal && num_spread > 0
-            ? GeneralizedRelativePose6ptFromStarts(six, l1, l2, SpreadStarts(sample, num_spread), &poses)
-            : GeneralizedRelativePose6pt(six, l1, l2, &poses);
+    Status solved;
+    if (!minimal && camera_class_ != CameraClass::kAxialFinite) {
+      // Local optimisation below the linear minimum: the least squares from the current model (not the 25
+      // fixed starts).
+      solved = GeneralizedRelativePose6ptFromStarts(six, l1, l2, {ProjectToSO3(current->rotation)}, &poses);
+    } else if (minimal && num_spread > 0) {
+      solved = GeneralizedRelativePose6ptFromStarts(six, l1, l2, SpreadStarts(sample, num_spread), &poses);
+    } else {
+      solved = GeneralizedRelativePose6pt(six, l1, l2, &poses);
+    }
     if (!solved.ok()) return 0;
   }
   std::vector<RelativePoseCandidate> candidates(poses.size());
@@ -296,7 +304,7 @@ int RelativePoseEstimator::EstimateWithPoses(const std::vector<int>& sample, boo
 int RelativePoseEstimator::EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const {
   models->clear();
   if (solver_ == MinimalSolver::kLinear) return EstimateLinear(sample, options_, models);
-  return EstimateWithPoses(sample, /*minimal=*/true, models);
+  return EstimateWithPoses(sample, nullptr, models);
 }
 
 int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, const Model& current,
@@ -308,7 +316,7 @@ int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, co
     options.xslit_start_rotations.assign(1, ProjectToSO3(current.rotation));
     return EstimateLinear(sample, options, models);
   }
-  return EstimateWithPoses(sample, /*minimal=*/false, models);
+  return EstimateWithPoses(sample, &current, models);
 }
 
 double RelativePoseEstimator::Residual(const Model& model, int i) const {

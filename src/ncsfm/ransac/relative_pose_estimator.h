@@ -55,7 +55,14 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // Local optimisation (EstimateNonMinimal) solves by the class's LINEAR least squares on the inliers,
 // which keeps every class on its most specific, best-conditioned model; below the linear minimal count
 // it falls back to the six-point least squares (non-central classes) or the five-point solver
-// (central-finite). The x-slit-finite-infinite pose is extracted from that linear fit by refining from
+// (central-finite). That least squares descends from the current model's rotation alone, except for
+// axial-finite cameras, where it keeps the 25 starts of the solver's default set (direction-aligning +
+// octahedral). Measured (/tmp driver over RunRobustTrial, robust-matrix problems, N = 100, 300 trials per
+// cell, 30% / 50% outliers): the same successes on rig, axial bar, spherical mirror, x-slit, random rays
+// and pushbroom (50%: one more), wall-time medians -3 to -20% (rig 30% 2.9 -> 2.5 ms, x-slit 50% 11.9 -> 11.6 ms); on
+// planar stereo (axial-finite) 394 / 400 and 377 / 400 against 394 and 378 with the 25 starts, but trial 1
+// of the matrix's 100 at 30% fails (it passed by the extra search of those starts; trial 126 goes the other
+// way), which would take that cell below 99%: so axial-finite keeps them. The x-slit-finite-infinite pose is extracted from that linear fit by refining from
 // the current model's rotation instead of the extraction's multi-start scan (which was 22% of a pushbroom
 // run's instructions; robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same
 // successes and failing trials in all four pushbroom cells of 100 trials).
@@ -158,7 +165,8 @@ class RelativePoseEstimator {
   void ResolveAxisShift(std::vector<RelativePoseCandidate>* candidates) const;
   int EstimateLinear(const std::vector<int>& sample, const LinearRelativePoseOptions& options,
                      std::vector<Model>* models) const;
-  int EstimateWithPoses(const std::vector<int>& sample, bool minimal, std::vector<Model>* models) const;
+  // current: nullptr for a minimal sample, else the model whose inliers the sample is.
+  int EstimateWithPoses(const std::vector<int>& sample, const Model* current, std::vector<Model>* models) const;
 
   CameraClass camera_class_;
   MinimalSolver solver_;
