@@ -129,6 +129,14 @@ TEST(LoMsac, FailsCleanly) {
   r = LoMsac<LineEstimator>(options, e).Estimate();
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("max_error"), std::string::npos);
+  for (double margin : {-0.1, std::nan("")}) {
+    RansacOptions bad;
+    bad.max_error = 0.1;
+    bad.local_optimization_margin = margin;
+    r = LoMsac<LineEstimator>(bad, e).Estimate();
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.message.find("local_optimization_margin"), std::string::npos) << r.message;
+  }
   // All samples degenerate: no model, no crash, bounded by max_iterations.
   options.max_error = 0.1;
   options.max_iterations = 50;

@@ -143,12 +143,14 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
   EXPECT_LT(TranslationChi2(repeated.refinement.refinement, world.cam2_from_cam1), kChi2Dof3Q999);
 }
 
-// A plane seen by a 2-camera rig at 50% outliers (robust matrix, planar_stereo N = 100, trial 28): the first
+// A plane seen by a 2-camera rig at 50% outliers (robust matrix, planar_stereo N = 100, trial 151): the first
 // RANSAC run settles on a neighbouring consensus with two outliers in it, and its refinement stays there
-// (rotation 1.2 deg off, MSAC score 54.1 max_error^2); the second run finds the truth's consensus (score 52.0).
+// (rotation 1.27 deg off, MSAC score 1.041e-3); the second run finds the truth's consensus (0.14 deg, 0.980e-3).
+// (Trial 28 was this case until RANSAC's local optimisation of near-best challengers, ransac.h, found the
+// truth's consensus in the first run.)
 TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   uint64_t seed = 0;
-  const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 28, &seed);
+  const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 151, &seed);
   ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions one, two;
   two.num_ransac_runs = 2;
@@ -171,6 +173,29 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   EXPECT_LT(best.msac_score, first.msac_score);
   EXPECT_LT(rotation_error_deg(best), 0.5);
   EXPECT_LE(false_inliers(best), 1);
+}
+
+// The same family, trial 28: with local optimisation of new bests only, RANSAC settles on a neighbouring
+// consensus (rotation 1.2 deg off) and the truth's basin, whose fresh hypotheses score worse than that polished
+// model, is never optimised; with the default margin (RansacOptions::local_optimization_margin) those
+// challengers are, and the first run finds the truth.
+TEST(EstimateRelativePoseRefined, LocalOptimisationOfChallengersFindsTheTruthsConsensus) {
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 28, &seed);
+  ASSERT_FALSE(c.rays1.empty());
+  RefinedRelativePoseOptions with, without;
+  with.robust.ransac.random_seed = without.robust.ransac.random_seed = seed;
+  without.robust.ransac.local_optimization_margin = 0.0;
+  ASSERT_GT(with.robust.ransac.local_optimization_margin, 0.0);
+  RefinedRelativePoseReport a, b;
+  ASSERT_TRUE(EstimateRelativePoseRefined(with, c.rays1, c.rays2, &a).ok());
+  ASSERT_TRUE(EstimateRelativePoseRefined(without, c.rays1, c.rays2, &b).ok());
+  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
+    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
+  };
+  EXPECT_GT(rotation_error_deg(b), 1.0);
+  EXPECT_LT(rotation_error_deg(a), 0.5);
+  EXPECT_LT(a.msac_score, b.msac_score);
 }
 
 // Robust matrix, pushbroom N = 100, 30% outliers, trial 39: the gold-standard cost has no minimum near the truth

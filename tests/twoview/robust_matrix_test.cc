@@ -105,14 +105,15 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 // robust estimate when refinement ends in the coincident-planes valley (twoview/estimate_relative_pose_refined.h)
 // trial 39 passes (30%: 98); trial 25's robust estimate is 1.27 deg off, and trial 68's, kept in place of a
 // refinement that slid to |t| 18x the truth, is 28 deg off in direction and 22% long.
+// 2026-12-24 (fourth session): with RANSAC also optimising hypotheses that come within a margin of the best
+// (RansacOptions::local_optimization_margin = 0.2) pushbroom N=100 30% went to 99 (trial 55 passes; 25 fails)
+// and runs in CTest now; planar_stereo N=100 30% 99 -> 100, 50% 96 -> 97 (28 passes), N=1000 30% 99 -> 100.
+// On fresh trials (a /tmp driver over RunRobustTrial, 300-400 per cell) the margin gained 1-5 successes per
+// cell (no cell had fewer): planar_stereo N=100 50% 377 -> 380 of 400, pushbroom N=100 30% 296 -> 297 of 300.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
-  const bool n100 = c.num_correspondences == 100, fifty = c.outlier_ratio > 0.4;
-  switch (c.family) {
-    case RobustFamily::kPushbroom: return n100 && !fifty;
-    case RobustFamily::kPlanarStereo: return fifty;
-    default: return false;
-  }
+  const bool fifty = c.outlier_ratio > 0.4;
+  return c.family == RobustFamily::kPlanarStereo && fifty;
 }
 
 std::vector<Cell> Cells(bool below_target) {

@@ -37,6 +37,10 @@ struct RansacOptions {
   double min_inlier_ratio = 0.05;
   bool local_optimization = true;
   int local_optimization_iterations = 4;  // re-estimate on inliers until stable, at most this often
+  // Also locally optimise a hypothesis that does not beat the best model but comes within this margin of it:
+  // MSAC cost <= best + margin * (best's inlier count) * max_error^2 (a fresh hypothesis in another basin is
+  // rougher than the polished best, so it can lose to it before its own optimisation). 0: only new bests.
+  double local_optimization_margin = 0.2;
   uint64_t random_seed = 0;
 
   bool IsValid(std::string* error) const {
@@ -46,6 +50,9 @@ struct RansacOptions {
     if (max_iterations < std::max(1, min_iterations)) return Fail(error, "max_iterations must be >= max(1, min_iterations)");
     if (!(min_inlier_ratio > 0.0 && min_inlier_ratio <= 1.0)) return Fail(error, "min_inlier_ratio must be in (0, 1]");
     if (local_optimization_iterations < 0) return Fail(error, "local_optimization_iterations must be >= 0");
+    if (!(local_optimization_margin >= 0.0) || !std::isfinite(local_optimization_margin)) {
+      return Fail(error, "local_optimization_margin must be >= 0 and finite");
+    }
     return true;
   }
 
@@ -159,6 +166,34 @@ class LoMsac {
       }
     };
 
+    // A challenger (see local_optimization_margin): its own local optimisation, until it beats the best model
+    // (then the best's) or stops improving.
+    auto challenge = [&](Model current, double current_cost) {
+      for (int it = 0; it < options_.local_optimization_iterations; ++it) {
+        const std::vector<int> inliers = inlier_indices(current);
+        if (static_cast<int>(inliers.size()) <= s) return;
+        std::vector<Model> refined;
+        if (estimator_.EstimateNonMinimal(inliers, current, &refined) <= 0) return;
+        ++report.num_local_optimizations;
+        bool improved = false;
+        for (const Model& m : refined) {
+          if (consider(m)) {
+            local_optimize();
+            return;
+          }
+          int ignored = 0;
+          const double cost = score_model(m, current_cost, &ignored);
+          if (cost < current_cost) {
+            current = m;
+            current_cost = cost;
+            improved = true;
+          }
+        }
+        if (!improved) return;
+      }
+    };
+    std::vector<std::pair<Model, double>> challengers;
+
     int trial = 0;
     for (; trial < options_.max_iterations; ++trial) {
       if (trial >= options_.min_iterations && trial >= required) break;
@@ -167,9 +202,28 @@ class LoMsac {
       models.clear();
       if (estimator_.EstimateMinimal(sample, &models) <= 0) continue;
       bool improved = false;
-      for (const Model& m : models) improved = consider(m) || improved;
-      if (improved) {
+      challengers.clear();
+      const double margin = options_.local_optimization_margin * best_inliers * threshold_sq;
+      for (const Model& m : models) {
+        int inliers = 0;
+        const double cost = score_model(m, best_score + margin, &inliers);
+        if (cost < best_score) {
+          best_score = cost;
+          best_inliers = inliers;
+          best_model = m;
+          improved = true;
+        } else if (options_.local_optimization && std::isfinite(cost)) {
+          challengers.emplace_back(m, cost);
+        }
+      }
+      if (!improved && !challengers.empty()) {
+        const double before = best_score;
+        for (const auto& [m, cost] : challengers) challenge(m, cost);
+        improved = best_score < before;
+      } else if (improved) {
         if (options_.local_optimization) local_optimize();
+      }
+      if (improved) {
         const double ratio = std::max(options_.min_inlier_ratio, static_cast<double>(best_inliers) / n);
         required = RansacRequiredIterations(ratio, s, options_.confidence, options_.max_iterations);
       }
