@@ -295,8 +295,15 @@ bool IsCentral(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::V
     rhs += a[i].cross(b[i]) * -1.0;                               // [a]x^T b = -a x b
     scale = std::max(scale, b[i].norm());
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(N);
-  if (eig.eigenvalues()(0) < 1e-12 * static_cast<double>(a.size())) return true;  // all parallel
+  // All parallel iff lambda_min(N) < 1e-12 n. N is positive semi-definite, so lambda_min >= det / (lambda_mid
+  // lambda_max) >= 4 det / trace^2: the eigen-decomposition (5% of an x-slit RANSAC run under callgrind, two per
+  // minimal sample) is needed only when that bound does not decide.
+  const double parallel_tol = 1e-12 * static_cast<double>(a.size());
+  const double trace = N.trace();
+  if (!(4.0 * N.determinant() >= parallel_tol * trace * trace)) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(N);
+    if (eig.eigenvalues()(0) < parallel_tol) return true;  // all parallel
+  }
   const Eigen::Vector3d centre = N.ldlt().solve(rhs);
   for (size_t i = 0; i < a.size(); ++i) {
     if ((a[i].cross(centre) - b[i]).norm() > kCentralTol * (scale + centre.norm())) return false;
