@@ -37,13 +37,19 @@ bool SameRay(const Ray& a, const Ray& b) {
 
 // Six-point solver settings (measured, see the header): for minimal samples a few cheap starts, since
 // RANSAC makes up for a missed root with more samples; for non-minimal fits the full start set.
+// Minimal samples stop after 10 Levenberg-Marquardt iterations (was 15): most descents converge in 6-10, and a
+// /tmp trace of pushbroom starts on 768 clean samples (random start rotations) found the true root from 4.9%
+// of them at 10 iterations (9.1 per descent on average) against 5.2% at 15 (10.9) and 5.4% at 40 (15.8).
+// Robust-matrix problems (N = 100, 50%, 200 trials per family; 30%, 300 for pushbroom and planar stereo): the
+// same failing trials on all 8 families; at N = 1000 50% planar stereo lost trial 53 of the matrix's 100 (98 ->
+// 97) and kept 196 of the fresh trials 100-299; callgrind, 10 trials N = 100 50%: pushbroom -8.5%, rig -5%.
 GeneralizedRelativePose6ptOptions SixPointOptions(bool minimal) {
   GeneralizedRelativePose6ptOptions six;
   if (!minimal) {
     six.num_start_sets = 1;
     return six;
   }
-  six.max_iterations = 15;
+  six.max_iterations = 10;
   six.num_start_sets = 0;
   return six;
 }
