@@ -98,10 +98,12 @@ void Run6pt(benchmark::State& state, const GeneralizedRelativePose6ptOptions& op
 
 void BM_Generalized6pt_Default(benchmark::State& state) { Run6pt(state, GeneralizedRelativePose6ptOptions()); }
 
+// RANSAC's settings for a minimal sample of a class with a direction-aligning start
+// (ransac/relative_pose_estimator.cc, SixPointOptions).
 void BM_Generalized6pt_RansacStart(benchmark::State& state) {
   GeneralizedRelativePose6ptOptions options;
   options.num_start_sets = 0;
-  options.max_iterations = 15;
+  options.max_iterations = 10;
   Run6pt(state, options);
 }
 
