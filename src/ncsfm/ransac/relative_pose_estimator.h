@@ -62,10 +62,11 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // and pushbroom (50%: one more), wall-time medians -3 to -20% (rig 30% 2.9 -> 2.5 ms, x-slit 50% 11.9 -> 11.6 ms); on
 // planar stereo (axial-finite) 394 / 400 and 377 / 400 against 394 and 378 with the 25 starts, but trial 1
 // of the matrix's 100 at 30% fails (it passed by the extra search of those starts; trial 126 goes the other
-// way), which would take that cell below 99%: so axial-finite keeps them. The x-slit-finite-infinite pose is extracted from that linear fit by refining from
-// the current model's rotation instead of the extraction's multi-start scan (which was 22% of a pushbroom
-// run's instructions; robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same
-// successes and failing trials in all four pushbroom cells of 100 trials).
+// way), which would take that cell below 99%: so axial-finite keeps them.
+// The x-slit-finite-infinite pose is extracted from the linear fit by refining from the current model's
+// rotation instead of the extraction's multi-start scan (which was 22% of a pushbroom run's instructions;
+// robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same successes and failing
+// trials in all four pushbroom cells of 100 trials).
 //
 // Measured (bench/minimal_solvers_benchmark.cc, BM_Ransac50: N = 100, 50% outliers, 1 px, R up to
 // 120 deg, 9-46 seeded problems per class; CPU time per problem, success = rotation < 1 deg and |dt| <

@@ -37,7 +37,8 @@ namespace ncsfm {
 // 300 problems, CPU): num_start_sets 1 / 4 / 8 / 16 / 24 / 32 -> 72 / 87 / 93 / 97 / 98 / 98.7% at
 // 0.25 / 1.2 / 2.2 / 4.1 / 6.1 / 8.0 ms. Cost (CPU, bench/minimal_solvers_benchmark.cc, rigs): about 12 us
 // per start, 1.1-1.3 ms with the defaults (OpenGV's sixpt: 1.6 ms); 16 us from the direction-aligning
-// start alone (num_start_sets = 0, max_iterations = 15; RANSAC uses 10 since 2026-12-24), which reaches the true root in ~38% of rigs.
+// start alone (num_start_sets = 0, max_iterations = 15; RANSAC uses 10 since 2026-12-24), which reaches the
+// true root in ~38% of rigs.
 // (Those times predate the fixed-size polish, the cached start sets and the Jacobian-on-acceptance of
 // 2026-12; under valgrind --tool=callgrind the same benchmarks then took 29% (defaults) and 32% (RANSAC
 // start) less CPU, with unchanged roots: the found fractions above are the same to the problem. Then the
