@@ -296,7 +296,7 @@ bool IsCentral(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::V
     scale = std::max(scale, b[i].norm());
   }
   // All parallel iff lambda_min(N) < 1e-12 n. N is positive semi-definite, so lambda_min >= det / (lambda_mid
-  // lambda_max) >= 4 det / trace^2: the eigen-decomposition (5% of an x-slit RANSAC run under callgrind, two per
+  // lambda_max) >= 4 det / trace^2: the eigen-decomposition (5% of a rig RANSAC run under callgrind, two per
   // minimal sample) is needed only when that bound does not decide.
   const double parallel_tol = 1e-12 * static_cast<double>(a.size());
   const double trace = N.trace();
