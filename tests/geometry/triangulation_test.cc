@@ -46,6 +46,18 @@ TEST(TriangulateMidpoint, RejectsParallelAndInvalidRays) {
                                    Ray(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()), &t));
   EXPECT_FALSE(TriangulateMidpoint(Ray(Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d::UnitY()),
                                    Ray(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()), &t));
+  // Every coordinate of either ray non-finite in turn (NaN, +inf, -inf): rejected, never a non-finite point.
+  const Ray good1(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, 0.2, 1.0));
+  const Ray good2(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-0.2, 0.1, 1.0));
+  ASSERT_TRUE(TriangulateMidpoint(good1, good2, &t));
+  for (double bad : {NAN, INFINITY, -INFINITY}) {
+    for (int which = 0; which < 12; ++which) {
+      Ray r[2] = {good1, good2};
+      Eigen::Vector3d& v = which % 6 < 3 ? r[which / 6].origin : r[which / 6].direction;
+      v(which % 3) = bad;
+      EXPECT_FALSE(TriangulateMidpoint(r[0], r[1], &t)) << "value " << bad << ", coordinate " << which;
+    }
+  }
 }
 
 TEST(TriangulateRays, ExactAndLeastSquares) {

@@ -16,17 +16,20 @@ bool ValidRay(const Ray& r) {
 }  // namespace
 
 bool TriangulateMidpoint(const Ray& ray1, const Ray& ray2, TwoRayTriangulation* out, double parallel_tol) {
-  if (!ValidRay(ray1) || !ValidRay(ray2)) return false;
+  // Non-finite and zero directions, and non-finite origins, are rejected by the tests below (a NaN or an
+  // infinity reaches det or the depths; a zero direction makes det = 0) rather than checked up front: that
+  // check was 4% of a RANSAC run, which scores every hypothesis through here.
   const Eigen::Vector3d& d1 = ray1.direction;
   const Eigen::Vector3d& d2 = ray2.direction;
   const Eigen::Vector3d w = ray2.origin - ray1.origin;
   // Minimise |o1 + s d1 - o2 - u d2|^2: [d1.d1, -d1.d2; d1.d2, -d2.d2] [s; u] = [d1.w; d2.w].
   const double a = d1.dot(d1), b = d1.dot(d2), c = d2.dot(d2);
   const double det = a * c - b * b;  // = |d1 x d2|^2
-  if (det <= parallel_tol * parallel_tol * a * c) return false;
+  if (!(det > parallel_tol * parallel_tol * a * c)) return false;
   const double e = d1.dot(w), f = d2.dot(w);
   const double s = (c * e - b * f) / det;
   const double u = (b * e - a * f) / det;
+  if (!std::isfinite(s) || !std::isfinite(u)) return false;
   const Eigen::Vector3d p1 = ray1.origin + s * d1;
   const Eigen::Vector3d p2 = ray2.origin + u * d2;
   out->point = 0.5 * (p1 + p2);
