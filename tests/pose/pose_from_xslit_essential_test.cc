@@ -532,6 +532,33 @@ TEST(PoseFromXSlitEssential, FiniteInfiniteRefinesFromGivenStartRotations) {
   EXPECT_FALSE(invalid.IsValid(&error));
 }
 
+// Finite-finite from a given rotation instead of the closed form's starts: noiseless, from 10 deg off, the
+// truth; without iterations, the start itself.
+TEST(PoseFromXSlitEssential, FiniteFiniteRefinesFromGivenStartRotations) {
+  Random rng(32);
+  for (int trial = 0; trial < 40; ++trial) {
+    const SyntheticScene scene = MakeSyntheticScene(SceneOptions(Mode::kFiniteFiniteKnown, 60, 5200 + trial, M_PI));
+    const Rigid3d& truth = scene.canonical_cam2_from_cam1;
+    XSlitFiniteFiniteParameters p;
+    p.w1 = p.w2 = scene.camera.W();
+    p.y1 = p.y2 = scene.camera.Y();
+    std::vector<ReducedEssential> solutions;
+    ASSERT_EQ(EssentialXSlit13pt(scene.Lines1(), scene.Lines2(), &p, &solutions), 1);
+    PoseFromXSlitEssentialOptions from_start;
+    from_start.start_rotations = {Eigen::AngleAxisd(10.0 / kRadToDeg, rng.UnitVector3()).toRotationMatrix() *
+                                  truth.rotation};
+    std::vector<RelativePoseCandidate> candidates;
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
+    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, truth.rotation) * kRadToDeg,
+              kNoiselessRotationToleranceDeg) << "trial " << trial;
+    EXPECT_LT((candidates[0].cam2_from_cam1.translation - truth.translation).norm(),
+              kNoiselessRelativeTranslationTolerance * truth.translation.norm()) << "trial " << trial;
+    from_start.max_iterations = 0;
+    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
+    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, from_start.start_rotations[0]), 1e-12);
+  }
+}
+
 TEST(PoseFromXSlitEssential, InvalidInputIsRejected) {
   const SyntheticScene scene = MakeSyntheticScene(SceneOptions(Mode::kFiniteFiniteKnown, 30, 1, M_PI));
   std::vector<ReducedEssential> solutions;

@@ -200,12 +200,17 @@ TEST(RelativePoseEstimator, PlanarDirectionClassesFindTheTruthFromSpreadStarts) 
   }
 }
 
-// Local optimisation on a pushbroom's inliers extracts the pose of the linear fit by refining from the
-// current model (not by the extraction's multi-start scan): from a model 5 deg off, a pose at noise level.
-TEST(RelativePoseEstimator, PushbroomLocalOptimisationStartsFromTheCurrentModel) {
+// Local optimisation on an x-slit's inliers extracts the pose of the linear fit by refining from the current
+// model (not from the extraction's multi-start scan or closed form): from a model 5 deg off, a pose at noise
+// level (pushbroom, 1 px) or the truth (two finite slits, noiseless: the generator's noise is several times
+// larger there, synthetic_scene.h).
+TEST(RelativePoseEstimator, XSlitLocalOptimisationStartsFromTheCurrentModel) {
   Random rng(8);
-  for (uint64_t seed = 0; seed < 10; ++seed) {
-    const Problem p = MakeProblem(CameraClass::kXSlitFiniteInfinite, 1.0 / 800.0, 0.0, 700 + seed);
+  for (int k = 0; k < 20; ++k) {
+    const CameraClass c = k < 10 ? CameraClass::kXSlitFiniteInfinite : CameraClass::kXSlitFiniteFinite;
+    const uint64_t seed = static_cast<uint64_t>(k);
+    const bool pushbroom = c == CameraClass::kXSlitFiniteInfinite;
+    const Problem p = MakeProblem(c, pushbroom ? 1.0 / 800.0 : 0.0, 0.0, 700 + seed);
     const RelativePoseEstimator estimator = MakeEstimator(p);
     const Rigid3d& truth = p.scene.canonical_cam2_from_cam1;
     Rigid3d current = truth;
@@ -216,8 +221,10 @@ TEST(RelativePoseEstimator, PushbroomLocalOptimisationStartsFromTheCurrentModel)
     std::vector<Rigid3d> models;
     ASSERT_GT(estimator.EstimateNonMinimal(all, current, &models), 0) << "seed " << seed;
     bool found = false;
-    for (const Rigid3d& m : models) found = found || IsTruth(m, truth, 0.5 * kDeg, 0.05);
-    EXPECT_TRUE(found) << "seed " << seed;
+    for (const Rigid3d& m : models) {
+      found = found || (pushbroom ? IsTruth(m, truth, 0.5 * kDeg, 0.05) : IsTruth(m, truth, 1e-8, 1e-8));
+    }
+    EXPECT_TRUE(found) << CameraClassName(c) << " seed " << seed;
   }
 }
 

@@ -22,9 +22,9 @@ namespace ncsfm {
 struct LinearRelativePoseOptions {
   // X-slits: W, Y from the frames (calibrated) or recovered from E (MATH.md §4).
   bool xslit_parameters_known = true;
-  // X-slit finite-infinite with known W: rotations (canonical cam2_from_cam1) to refine the pose from
-  // instead of the extraction's multi-start scan (PoseFromXSlitEssentialOptions::start_rotations), e.g.
-  // the current model in RANSAC's local optimisation. Empty: the scan.
+  // X-slits: rotations (canonical cam2_from_cam1) to refine the pose from instead of the extraction's usual
+  // starts (PoseFromXSlitEssentialOptions::start_rotations: finite-infinite with known W, finite-finite), e.g.
+  // the current model in RANSAC's local optimisation. Empty: the usual starts.
   std::vector<Eigen::Matrix3d> xslit_start_rotations;
 };
 

@@ -509,7 +509,13 @@ int PoseFromXSlitEssential(const ReducedEssential& essential, const PoseFromXSli
   const Projection projection(model, theta_hat, free_parameters);
   std::vector<State> states;
   if (finite_finite) {
-    for (const Start& start : StartsFiniteFinite(theta_hat, parameters)) {
+    std::vector<Start> starts;
+    if (!options.start_rotations.empty()) {
+      for (const Eigen::Matrix3d& r : options.start_rotations) starts.push_back({r, parameters});
+    } else {
+      starts = StartsFiniteFinite(theta_hat, parameters);
+    }
+    for (const Start& start : starts) {
       states.push_back(options.refine ? Refine(projection, start.rotation, start.parameters, options.max_iterations)
                                       : ProjectState(projection, start.rotation, start.parameters));
     }

@@ -30,10 +30,10 @@ struct PoseFromXSlitEssentialOptions {
   // Finite-infinite: |W_i| (given or recovered) at or below this is treated as the perpendicular
   // pushbroom W_i = 0: the exact twin candidates are added and flagged kRotationTwofold (MATH.md §5).
   double pushbroom_tolerance = 1e-9;
-  // Finite-infinite with calibrated W (estimate_parameters false): refine from these rotations (canonical
-  // cam2_from_cam1, e.g. a current estimate of the pose) instead of the multi-start scan, which costs
-  // ~30 refinements' worth. Empty (the default): the scan. Ignored for finite-finite, whose closed form
-  // needs no scan.
+  // Refine from these rotations (canonical cam2_from_cam1, e.g. a current estimate of the pose) instead of the
+  // usual starts: for finite-infinite with calibrated W (estimate_parameters false; ignored otherwise) the
+  // multi-start scan, which costs ~30 refinements' worth; for finite-finite the closed form's 2-8 starts.
+  // Empty (the default): the usual starts.
   std::vector<Eigen::Matrix3d> start_rotations;
 
   bool IsValid(std::string* error) const;

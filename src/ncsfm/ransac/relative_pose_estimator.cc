@@ -317,7 +317,9 @@ int RelativePoseEstimator::EstimateNonMinimal(const std::vector<int>& sample, co
                                               std::vector<Model>* models) const {
   models->clear();
   if (solver_ == MinimalSolver::kLinear || static_cast<int>(sample.size()) >= MinimalCorrespondences(camera_class_)) {
-    if (camera_class_ != CameraClass::kXSlitFiniteInfinite) return EstimateLinear(sample, options_, models);
+    if (camera_class_ != CameraClass::kXSlitFiniteInfinite && camera_class_ != CameraClass::kXSlitFiniteFinite) {
+      return EstimateLinear(sample, options_, models);
+    }
     LinearRelativePoseOptions options = options_;
     options.xslit_start_rotations.assign(1, ProjectToSO3(current.rotation));
     return EstimateLinear(sample, options, models);

@@ -63,10 +63,11 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // planar stereo (axial-finite) 394 / 400 and 377 / 400 against 394 and 378 with the 25 starts, but trial 1
 // of the matrix's 100 at 30% fails (it passed by the extra search of those starts; trial 126 goes the other
 // way), which would take that cell below 99%: so axial-finite keeps them.
-// The x-slit-finite-infinite pose is extracted from the linear fit by refining from the current model's
-// rotation instead of the extraction's multi-start scan (which was 22% of a pushbroom run's instructions;
-// robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same successes and failing
-// trials in all four pushbroom cells of 100 trials).
+// The x-slit poses are extracted from the linear fit by refining from the current model's rotation instead of
+// the extraction's usual starts: for finite-infinite its multi-start scan (22% of a pushbroom run's
+// instructions; robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same successes
+// and failing trials in all four pushbroom cells of 100 trials), for finite-finite the closed form's 2-8
+// starts (xslit: -4.5%, the same cells, and the same successes in 300 fresh-or-matrix trials at N = 100).
 //
 // Measured (bench/minimal_solvers_benchmark.cc, BM_Ransac50: N = 100, 50% outliers, 1 px, R up to
 // 120 deg, 9-46 seeded problems per class; CPU time per problem, success = rotation < 1 deg and |dt| <
@@ -146,8 +147,8 @@ class RelativePoseEstimator {
   // sample points in front.
   int EstimateMinimal(const std::vector<int>& sample, std::vector<Model>* models) const;
   // Least squares on the sample (linear, or the fallbacks above); the same candidate selection.
-  // `current` (the model whose inliers the sample is) is where the x-slit-finite-infinite pose extraction
-  // starts its refinement instead of its multi-start scan.
+  // `current` (the model whose inliers the sample is) is where the x-slit pose extraction starts its
+  // refinement, and below the linear minimum the six-point least squares its descent (see the class comment).
   int EstimateNonMinimal(const std::vector<int>& sample, const Model& current, std::vector<Model>* models) const;
   // Angular error (radians) of correspondence i. Orthographic cameras (central-infinite) observe no
   // depth (beta, t3 and t_parallel are free, MATH.md §5), so there the residual is the distance between
