@@ -81,74 +81,137 @@ struct Ldlt3 {
   }
 };
 
-// The correspondences as 3 x N column blocks (N fixed at compile time for the minimal case: no heap
-// allocation in the descent loop).
+// The correspondences as N x 3 blocks, one row per correspondence (N fixed at compile time for the minimal
+// case: no heap allocation in the descent loop). Every per-correspondence quantity below is computed a column
+// at a time over all rows (structure of arrays), which Eigen vectorises; the earlier column-per-correspondence
+// layout went through a 3 x 3 by 3 x N product kernel and per-column cross products (together ~30% of a
+// pushbroom RANSAC run under callgrind).
 template <int Rows>
 struct Columns {
-  Eigen::Matrix<double, 3, Rows> a1, b1, a2, b2;
-  explicit Columns(const Correspondences& d) : a1(3, d.size()), b1(3, d.size()), a2(3, d.size()), b2(3, d.size()) {
+  Eigen::Matrix<double, Rows, 3> a1, b1, a2, b2;
+  explicit Columns(const Correspondences& d) : a1(d.size(), 3), b1(d.size(), 3), a2(d.size(), 3), b2(d.size(), 3) {
     for (int i = 0; i < d.size(); ++i) {
-      a1.col(i) = d.a1[i];
-      b1.col(i) = d.b1[i];
-      a2.col(i) = d.a2[i];
-      b2.col(i) = d.b2[i];
+      a1.row(i) = d.a1[i].transpose();
+      b1.row(i) = d.b1[i].transpose();
+      a2.row(i) = d.a2[i].transpose();
+      b2.row(i) = d.b2[i].transpose();
     }
   }
-  int size() const { return static_cast<int>(a1.cols()); }
+  int size() const { return static_cast<int>(a1.rows()); }
 };
 
+template <int Rows>
+using RowBlock = Eigen::Matrix<double, Rows, 3>;
+template <int Rows>
+using RowVector = Eigen::Matrix<double, Rows, 1>;
+
+// Rows of x times R^T, i.e. row i = (R x_i)^T, as three column combinations.
+template <int Rows>
+void RotateRows(const Eigen::Matrix3d& r, const RowBlock<Rows>& x, RowBlock<Rows>* out) {
+  out->resize(x.rows(), 3);
+  for (int k = 0; k < 3; ++k) out->col(k) = x.col(0) * r(k, 0) + x.col(1) * r(k, 1) + x.col(2) * r(k, 2);
+}
+
+// Row-wise cross products x_i x y_i.
+template <int Rows>
+void CrossRows(const RowBlock<Rows>& x, const RowBlock<Rows>& y, RowBlock<Rows>* out) {
+  out->resize(x.rows(), 3);
+  out->col(0) = x.col(1).cwiseProduct(y.col(2)) - x.col(2).cwiseProduct(y.col(1));
+  out->col(1) = x.col(2).cwiseProduct(y.col(0)) - x.col(0).cwiseProduct(y.col(2));
+  out->col(2) = x.col(0).cwiseProduct(y.col(1)) - x.col(1).cwiseProduct(y.col(0));
+}
+
+// X^T Y for N x 3 blocks, by column dot products.
+template <int Rows>
+Eigen::Matrix3d InnerProducts(const RowBlock<Rows>& x, const RowBlock<Rows>& y) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m(i, j) = x.col(i).dot(y.col(j));
+  }
+  return m;
+}
+
+// Symmetric X^T X.
+template <int Rows>
+Eigen::Matrix3d Gram(const RowBlock<Rows>& x) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) m(i, j) = m(j, i) = x.col(i).dot(x.col(j));
+  }
+  return m;
+}
+
 // The variable-projection state at one rotation: t(R) is the least-squares solution of A t + c = 0.
-// Project evaluates t, rho and the cost; ProjectJacobian adds J (needed only at accepted points: screened
-// starts and rejected LM steps skip it).
+// Project evaluates t, rho and the cost; ProjectJacobian adds J, J^T J and J^T rho (needed only at accepted
+// points: rejected LM steps skip it).
 template <int Rows>
 struct Projected {
   Eigen::Vector3d t;
-  Eigen::Matrix<double, Rows, 1> rho;  // A t + c
-  Eigen::Matrix<double, Rows, 3> J;    // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
-  Eigen::Matrix<double, 3, Rows> U, V; // R a1, R b1
-  Eigen::Matrix<double, Rows, 3> A;
+  RowVector<Rows> rho;   // A t + c
+  RowBlock<Rows> J;      // Kaufman's Jacobian of rho w.r.t. w: (I - A A^+) G
+  Eigen::Matrix3d JtJ;
+  Eigen::Vector3d Jtrho;
+  RowBlock<Rows> U, V;   // rows (R a1)^T, (R b1)^T
+  RowBlock<Rows> A;      // rows (a2 x R a1)^T = -(R a1 x a2)^T
   Eigen::Matrix3d AtA_inv;
   double cost = std::numeric_limits<double>::infinity();
   bool ok = false;
 };
 
+// Row-wise c_i = a2_i . v_i + b2_i . u_i.
+template <int Rows>
+RowVector<Rows> ConstantTerms(const Columns<Rows>& d, const RowBlock<Rows>& u, const RowBlock<Rows>& v) {
+  return d.a2.col(0).cwiseProduct(v.col(0)) + d.a2.col(1).cwiseProduct(v.col(1)) +
+         d.a2.col(2).cwiseProduct(v.col(2)) + d.b2.col(0).cwiseProduct(u.col(0)) +
+         d.b2.col(1).cwiseProduct(u.col(1)) + d.b2.col(2).cwiseProduct(u.col(2));
+}
+
+// Row-wise g_i = (a2_i . u_i) t - (t . u_i) a2_i + v_i x a2_i + u_i x b2_i: d rho_i / d w at fixed t.
+template <int Rows>
+void TranslationFixedJacobian(const Columns<Rows>& d, const RowBlock<Rows>& u, const RowBlock<Rows>& v,
+                              const Eigen::Vector3d& t, RowBlock<Rows>* g) {
+  const RowVector<Rows> wu = d.a2.col(0).cwiseProduct(u.col(0)) + d.a2.col(1).cwiseProduct(u.col(1)) +
+                             d.a2.col(2).cwiseProduct(u.col(2));
+  const RowVector<Rows> tu = u.col(0) * t(0) + u.col(1) * t(1) + u.col(2) * t(2);
+  RowBlock<Rows> va2, ub2;
+  CrossRows(v, d.a2, &va2);
+  CrossRows(u, d.b2, &ub2);
+  g->resize(u.rows(), 3);
+  for (int k = 0; k < 3; ++k) g->col(k) = wu * t(k) - tu.cwiseProduct(d.a2.col(k)) + va2.col(k) + ub2.col(k);
+}
+
 template <int Rows>
 void Project(const Columns<Rows>& d, const Eigen::Matrix3d& R, Projected<Rows>* p) {
-  const int n = d.size();
   p->ok = false;
-  p->U = R * d.a1;
-  p->V = R * d.b1;
-  p->A.resize(n, 3);
-  Eigen::Matrix<double, Rows, 1> c(n);
-  for (int i = 0; i < n; ++i) {
-    p->A.row(i) = d.a2.col(i).cross(p->U.col(i)).transpose();  // -(R a1 x a2)
-    c(i) = d.a2.col(i).dot(p->V.col(i)) + d.b2.col(i).dot(p->U.col(i));
-  }
-  const Eigen::Matrix3d AtA = p->A.transpose() * p->A;
+  RotateRows(R, d.a1, &p->U);
+  RotateRows(R, d.b1, &p->V);
+  CrossRows(d.a2, p->U, &p->A);
+  const RowVector<Rows> c = ConstantTerms(d, p->U, p->V);
+  const Eigen::Matrix3d AtA = Gram(p->A);
+  const Eigen::Vector3d Atc(p->A.col(0).dot(c), p->A.col(1).dot(c), p->A.col(2).dot(c));
   // Cholesky without pivoting as the rank check (A^T A is symmetric positive semi-definite): t(R) does not
   // exist if a pivot is not clearly positive. Then the closed-form 3 x 3 inverse (Eigen's solve with a
   // matrix right-hand side goes through its generic blocked triangular solver, ~10% of a RANSAC run).
   Ldlt3 ldlt;
   if (!ldlt.Compute(AtA, 1e-14 * std::max(1.0, AtA.trace()))) return;
   p->AtA_inv = AtA.inverse();
-  p->t = -(p->AtA_inv * (p->A.transpose() * c));
-  p->rho = p->A * p->t + c;
+  p->t = -(p->AtA_inv * Atc);
+  p->rho = c + p->A.col(0) * p->t(0) + p->A.col(1) * p->t(1) + p->A.col(2) * p->t(2);
   p->cost = p->rho.squaredNorm();
   p->ok = std::isfinite(p->cost) && p->t.allFinite() && p->AtA_inv.allFinite();
 }
 
 template <int Rows>
 void ProjectJacobian(const Columns<Rows>& d, Projected<Rows>* p) {
-  const int n = d.size();
-  const Eigen::Vector3d& t = p->t;
-  Eigen::Matrix<double, Rows, 3> G(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d u = p->U.col(i), a2 = d.a2.col(i);
-    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + p->V.col(i).cross(a2) + u.cross(d.b2.col(i));
-    G.row(i) = g.transpose();
+  RowBlock<Rows> G;
+  TranslationFixedJacobian(d, p->U, p->V, p->t, &G);
+  const Eigen::Matrix3d M = p->AtA_inv * InnerProducts(p->A, G);  // J = G - A M
+  p->J.resize(G.rows(), 3);
+  for (int k = 0; k < 3; ++k) {
+    p->J.col(k) = G.col(k) - p->A.col(0) * M(0, k) - p->A.col(1) * M(1, k) - p->A.col(2) * M(2, k);
   }
-  const Eigen::Matrix3d AtG = p->A.transpose() * G;
-  p->J = G - p->A * (p->AtA_inv * AtG);
+  p->JtJ = Gram(p->J);
+  p->Jtrho = Eigen::Vector3d(p->J.col(0).dot(p->rho), p->J.col(1).dot(p->rho), p->J.col(2).dot(p->rho));
 }
 
 struct Descent {
@@ -176,8 +239,8 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
   };
   double mu = kInitialDamping;
   for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::Matrix3d H = p.J.transpose() * p.J;
-    const Eigen::Vector3d g = p.J.transpose() * p.rho;
+    const Eigen::Matrix3d& H = p.JtJ;
+    const Eigen::Vector3d& g = p.Jtrho;
     if (p.cost == 0.0 || g.norm() <= 1e-15 * std::sqrt(H.trace() * p.cost)) return finish(true);
     bool accepted = false;
     Eigen::Vector3d step;
@@ -216,20 +279,16 @@ Descent LevenbergMarquardt(const Columns<Rows>& d, const Eigen::Matrix3d& start,
 template <int Rows>
 void FullSystem(const Columns<Rows>& d, const Rigid3d& pose, Eigen::Matrix<double, Rows, 1>* r,
                 Eigen::Matrix<double, Rows, 6>* J) {
-  const int n = d.size();
-  const Eigen::Matrix3d& R = pose.rotation;
   const Eigen::Vector3d& t = pose.translation;
-  const Eigen::Matrix<double, 3, Rows> U = R * d.a1, V = R * d.b1;
-  r->resize(n);
-  J->resize(n, 6);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d u = U.col(i), a2 = d.a2.col(i);
-    const Eigen::Vector3d a = a2.cross(u);  // -(R a1 x a2)
-    const Eigen::Vector3d g = a2.dot(u) * t - t.dot(u) * a2 + V.col(i).cross(a2) + u.cross(d.b2.col(i));
-    (*r)(i) = a.dot(t) + a2.dot(V.col(i)) + d.b2.col(i).dot(u);
-    J->template block<1, 3>(i, 0) = g.transpose();
-    J->template block<1, 3>(i, 3) = a.transpose();
-  }
+  RowBlock<Rows> U, V, A, G;
+  RotateRows(pose.rotation, d.a1, &U);
+  RotateRows(pose.rotation, d.b1, &V);
+  CrossRows(d.a2, U, &A);  // -(R a1 x a2)
+  TranslationFixedJacobian(d, U, V, t, &G);
+  *r = ConstantTerms(d, U, V) + A.col(0) * t(0) + A.col(1) * t(1) + A.col(2) * t(2);
+  J->resize(d.size(), 6);
+  J->template leftCols<3>() = G;
+  J->template rightCols<3>() = A;
 }
 
 // Gauss-Newton on (w, t) (Newton for N = 6). Returns false if it produced non-finite values; *r and *J
