@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ncsfm/ransac/sampler.h"
@@ -13,8 +14,9 @@
 namespace ncsfm {
 
 // LO-MSAC: RANSAC scored by truncated squared residuals (MSAC), with local optimisation of every new
-// best model (non-minimal re-estimation on its inliers, iterated), adaptive termination from the inlier
-// ratio and the confidence, and a deterministic seed.
+// best model (non-minimal re-estimation on its inliers, iterated) and of hypotheses that come close to it
+// (RansacOptions::local_optimization_margin), adaptive termination from the inlier ratio and the
+// confidence, and a deterministic seed.
 //
 // The Estimator holds its data and provides (COLMAP's contract, bound to the data):
 //   using Model = ...;
@@ -212,7 +214,7 @@ class LoMsac {
           best_inliers = inliers;
           best_model = m;
           improved = true;
-        } else if (options_.local_optimization && std::isfinite(cost)) {
+        } else if (options_.local_optimization && margin > 0.0 && std::isfinite(cost)) {
           challengers.emplace_back(m, cost);
         }
       }
