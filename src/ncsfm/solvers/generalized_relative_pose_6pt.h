@@ -47,7 +47,8 @@ namespace ncsfm {
 // axial-infinite, x-slit, x-slit-finite-infinite and non-central down by 30, 31, 29, 32 and 30%, with
 // the same samples drawn and the same successes; the polish that stops once its Newton step is below
 // 1e-10 (1 + |t|) and hands its Jacobian to the isolation test took another 4-5% off (axial-infinite,
-// x-slit-finite-infinite).)
+// x-slit-finite-infinite). 2026-12-24: the variable-projection kernels work on N x 3 blocks a column at a time
+// (structure of arrays, vectorised): -7.9% instructions of a robust-matrix pushbroom run, the same matrix cells.)
 //
 // N = 6: the solutions are the isolated roots (max |row residual| <= root_tolerance); a root where the
 // 6 x 6 Jacobian is singular (a curve of solutions, e.g. rays all through one point) is not returned.
