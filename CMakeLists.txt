@@ -10,7 +10,8 @@ option(NCSFM_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; se
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2, never -march=native: binaries must run on any x86-64 machine.
+# -O2, never -march=native: binaries must run on any x86-64 machine. (One translation unit, the six-point
+# solver, is built at -O3: src/ncsfm/solvers/CMakeLists.txt.)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 set(CMAKE_CXX_STANDARD 17)

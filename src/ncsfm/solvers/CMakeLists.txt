@@ -16,3 +16,9 @@ ncsfm_add_library(NAME ncsfm_solvers
   PUBLIC_LINK_LIBS ncsfm_classify ncsfm_geometry
   # OpenGV's five-point solvers (central_relative_pose_5pt.cc); not in any public header.
   PRIVATE_LINK_LIBS opengv)
+# The six-point solver's kernels (most of a RANSAC run's time) at -O3 in optimised builds: GCC then inlines
+# Eigen's small fixed-size products, which it calls out of line at -O2. Callgrind, 10 robust-matrix pushbroom
+# trials at N = 100, 50% outliers (whole process): 1311.7 M -> 1117.9 M instructions (-14.8%). Portable
+# (no -march); not in the sanitizer build (Debug).
+set_source_files_properties(generalized_relative_pose_6pt.cc PROPERTIES
+  COMPILE_OPTIONS "$<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3>")

@@ -216,7 +216,7 @@ void ProjectJacobian(const Columns<Rows>& d, Projected<Rows>* p) {
 
 struct Descent {
   Eigen::Matrix3d R;
-  Eigen::Vector3d t;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
   bool ok = false;         // t(R) exists at the end point
   bool converged = false;  // step or gradient vanished (not: ran out of iterations / damping)
   bool stopped_at_known_root = false;
