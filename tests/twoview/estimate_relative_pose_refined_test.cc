@@ -267,6 +267,25 @@ TEST(EstimateRelativePoseRefined, PushbroomSlideAlongTheValleyKeepsTheRobustEsti
   EXPECT_LT(report.refinement.cam2_from_cam1.translation.norm(), 2.0 * c.cam2_from_cam1.translation.norm());
 }
 
+// Robust matrix, pushbroom N = 100, 50% outliers, trial 116 (truth 1.3 deg from coincident direction planes):
+// the robust pipeline's final linear fit on RANSAC's inliers lay in the coincident-planes valley (R n1 = n2 to
+// round-off, |t| 1e8 times the truth, explaining 22% of shuffled pairs) and explained more correspondences than
+// RANSAC's model, so it was kept. Now RANSAC's model is (not in the valley, |t| within 2x of the truth).
+TEST(EstimateRelativePoseRobust, PushbroomInlierFitInTheCoincidentPlanesValleyIsNotKept) {
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.5, 116, &seed);
+  ASSERT_FALSE(c.rays1.empty());
+  RobustRelativePoseOptions options;
+  options.ransac.max_iterations = 100000;
+  options.ransac.random_seed = seed;
+  RobustRelativePoseReport report;
+  ASSERT_TRUE(EstimateRelativePoseRobust(options, c.rays1, c.rays2, &report).ok());
+  const Rigid3d& pose = report.two_view.best()->cam2_from_cam1;
+  EXPECT_LT(pose.translation.norm(), 2.0 * c.cam2_from_cam1.translation.norm());
+  EXPECT_GT(pose.translation.norm(), 0.5 * c.cam2_from_cam1.translation.norm());
+  EXPECT_LT(RotationAngleBetween(pose.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI, 2.0);
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;

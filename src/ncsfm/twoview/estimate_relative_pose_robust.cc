@@ -104,7 +104,14 @@ Status EstimateRelativePoseRobust(const RobustRelativePoseOptions& options, cons
   std::vector<double> errors_fit, errors_ransac;
   const int n_fit = count_inliers(tv.candidates.front().cam2_from_cam1, &errors_fit);
   const int n_ransac = count_inliers(ransac_local, &errors_ransac);
-  if (n_ransac > n_fit) {
+  // A pushbroom fit in the coincident-planes valley (RelativePoseEstimator::IsModelDegenerate, which RANSAC's
+  // hypotheses passed) explains pairs that cannot correspond, so its count is no argument for it: robust matrix,
+  // pushbroom N = 100 50%, trial 116 (truth 1.3 deg from coincidence): the inlier fit lay on it with |t| 1e8
+  // times the truth and explained 22% of shuffled pairs.
+  const bool fit_degenerate =
+      estimator.IsModelDegenerate(CanonicalPoseFromLocal(tv.candidates.front().cam2_from_cam1, f1, f2)) &&
+      !estimator.IsModelDegenerate(ransac.model);
+  if (n_ransac > n_fit || fit_degenerate) {
     RelativePoseCandidate c;
     c.cam2_from_cam1 = ransac_local;
     c.unobservable = tv.candidates.front().unobservable;
