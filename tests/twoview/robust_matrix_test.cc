@@ -110,6 +110,14 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 // and runs in CTest now; planar_stereo N=100 30% 99 -> 100, 50% 96 -> 97 (28 passes), N=1000 30% 99 -> 100.
 // On fresh trials (a /tmp driver over RunRobustTrial, 300-400 per cell) the margin gained 1-5 successes per
 // cell (no cell had fewer): planar_stereo N=100 50% 377 -> 380 of 400, pushbroom N=100 30% 296 -> 297 of 300.
+// Over 300-400 trials per cell at N = 100 (trial indices 0-299 / 0-399, a /tmp driver, the day's final code):
+// every pushbroom failure (50%: 68, 108, 116, 248, 289; 30%: 25, 110, 261) has its truth 0.12-1.34 deg from
+// coincidence. Planar stereo 50% fails 17 of 400: in 11 the refined wrong pose scores better than the truth's
+// own refinement by MSAC at RANSAC's threshold (it takes up 1-5 outliers), in 6 the truth's scores better (search);
+// at a threshold of 2 sigma instead of 3.5 the truth's would win in 12 of the 17, but in 13 of them no model
+// within 0.5 deg of the truth ever reached local optimisation, and more samples (confidence 0.9999, 0.99999:
+// 383 -> 383, 384 of 400) or one more six-point start per sample (383 -> 386, +58% time on the axial bar) barely
+// help: the truth's basin is rarely sampled.
 // They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
 bool BelowTarget(const Cell& c) {
   const bool fifty = c.outlier_ratio > 0.4;
