@@ -74,7 +74,9 @@ Status SolveLinearEssential(CameraClass camera_class, const LinearRelativePoseOp
       n = EssentialCentralInfinite4pt(lines1, lines2, &solutions, &status);
       break;
   }
-  if (n == 0) return status;
+  if (n == 0 || solutions.empty()) {
+    return status.ok() ? Status(StatusCode::kNoSolution, "the linear solver returned no essential matrix") : status;
+  }
   *essential = solutions.front();
   return Status::Ok();
 }
