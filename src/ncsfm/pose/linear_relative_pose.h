@@ -36,7 +36,7 @@ Status LinearRelativePoseInCanonicalFrames(CameraClass camera_class, const Linea
 
 // The first step alone: the class's linear essential matrix (the first solution of its solver) without
 // pose extraction, e.g. to test a whole data set for degeneracy. Returns the solver's status (kOk,
-// kUnderdetermined, kDegenerate, kInvalidArgument).
+// kUnderdetermined, kDegenerate, kInvalidArgument; kNoSolution if it returned no matrix).
 Status LinearEssentialInCanonicalFrames(CameraClass camera_class, const LinearRelativePoseOptions& options,
                                         const std::vector<PluckerLine>& lines1,
                                         const std::vector<PluckerLine>& lines2, const CanonicalFrame& frame1,
