@@ -480,6 +480,25 @@ TEST(PoseFromXSlitEssential, UnknownWIsDegenerateForRotationsAboutE1AndE3) {
   }
 }
 
+// From a start 10 deg off the truth (noiseless data), PoseFromXSlitEssential with start_rotations returns the
+// truth; without iterations, the start itself. `from_start` is left holding that start.
+void ExpectRefinementFromGivenStart(const ReducedEssential& essential, const Rigid3d& truth, Random* rng,
+                                    int trial, PoseFromXSlitEssentialOptions* from_start) {
+  from_start->start_rotations = {
+      Eigen::AngleAxisd(10.0 / kRadToDeg, rng->UnitVector3()).toRotationMatrix() * truth.rotation};
+  std::vector<RelativePoseCandidate> candidates;
+  ASSERT_GT(PoseFromXSlitEssential(essential, *from_start, &candidates), 0);
+  EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, truth.rotation) * kRadToDeg,
+            kNoiselessRotationToleranceDeg) << "trial " << trial;
+  EXPECT_LT((candidates[0].cam2_from_cam1.translation - truth.translation).norm(),
+            kNoiselessRelativeTranslationTolerance * truth.translation.norm()) << "trial " << trial;
+  // Without iterations the candidate is the start itself (the usual starts would have found the truth).
+  PoseFromXSlitEssentialOptions no_iterations = *from_start;
+  no_iterations.max_iterations = 0;
+  ASSERT_GT(PoseFromXSlitEssential(essential, no_iterations, &candidates), 0);
+  EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, from_start->start_rotations[0]), 1e-12);
+}
+
 // Finite-infinite with W known, refined from the caller's rotations instead of the scan (RANSAC's local
 // optimisation starts from its current model): from 10 deg off the truth, the truth (noiseless); under
 // MATH.md's noise, from the truth, the scan's best candidate; a start that is not a rotation is rejected.
@@ -495,23 +514,11 @@ TEST(PoseFromXSlitEssential, FiniteInfiniteRefinesFromGivenStartRotations) {
     std::vector<ReducedEssential> solutions;
     ASSERT_EQ(EssentialXSlitInfinite10pt(clean.Lines1(), clean.Lines2(), &p, &solutions), 1);
     PoseFromXSlitEssentialOptions from_start;
-    from_start.start_rotations = {Eigen::AngleAxisd(10.0 / kRadToDeg, rng.UnitVector3()).toRotationMatrix() *
-                                  truth.rotation};
-    std::vector<RelativePoseCandidate> candidates;
-    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
-    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, truth.rotation) * kRadToDeg,
-              kNoiselessRotationToleranceDeg) << "trial " << trial;
-    EXPECT_LT((candidates[0].cam2_from_cam1.translation - truth.translation).norm(),
-              kNoiselessRelativeTranslationTolerance * truth.translation.norm()) << "trial " << trial;
-    // Without iterations the candidate is the start itself (the scan would have found the truth).
-    PoseFromXSlitEssentialOptions no_iterations = from_start;
-    no_iterations.max_iterations = 0;
-    ASSERT_GT(PoseFromXSlitEssential(solutions[0], no_iterations, &candidates), 0);
-    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, from_start.start_rotations[0]), 1e-12);
+    ExpectRefinementFromGivenStart(solutions[0], truth, &rng, trial, &from_start);
 
     const SyntheticScene noisy = WithMathNoise(clean, kMathNoiseRad, 6100 + trial);
     ASSERT_EQ(EssentialXSlitInfinite10pt(noisy.Lines1(), noisy.Lines2(), &p, &solutions), 1);
-    std::vector<RelativePoseCandidate> scanned;
+    std::vector<RelativePoseCandidate> scanned, candidates;
     ASSERT_GT(PoseFromXSlitEssential(solutions[0], PoseFromXSlitEssentialOptions(), &scanned), 0);
     from_start.start_rotations = {truth.rotation};
     ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
@@ -545,17 +552,7 @@ TEST(PoseFromXSlitEssential, FiniteFiniteRefinesFromGivenStartRotations) {
     std::vector<ReducedEssential> solutions;
     ASSERT_EQ(EssentialXSlit13pt(scene.Lines1(), scene.Lines2(), &p, &solutions), 1);
     PoseFromXSlitEssentialOptions from_start;
-    from_start.start_rotations = {Eigen::AngleAxisd(10.0 / kRadToDeg, rng.UnitVector3()).toRotationMatrix() *
-                                  truth.rotation};
-    std::vector<RelativePoseCandidate> candidates;
-    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
-    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, truth.rotation) * kRadToDeg,
-              kNoiselessRotationToleranceDeg) << "trial " << trial;
-    EXPECT_LT((candidates[0].cam2_from_cam1.translation - truth.translation).norm(),
-              kNoiselessRelativeTranslationTolerance * truth.translation.norm()) << "trial " << trial;
-    from_start.max_iterations = 0;
-    ASSERT_GT(PoseFromXSlitEssential(solutions[0], from_start, &candidates), 0);
-    EXPECT_LT(RotationAngleBetween(candidates[0].cam2_from_cam1.rotation, from_start.start_rotations[0]), 1e-12);
+    ExpectRefinementFromGivenStart(solutions[0], truth, &rng, trial, &from_start);
   }
 }
 

@@ -144,33 +144,10 @@ class LoMsac {
       }
       return idx;
     };
-    auto consider = [&](const Model& model) {
-      int inliers = 0;
-      const double cost = score_model(model, best_score, &inliers);
-      if (cost < best_score) {
-        best_score = cost;
-        best_inliers = inliers;
-        best_model = model;
-        return true;
-      }
-      return false;
-    };
-    auto local_optimize = [&]() {
-      for (int it = 0; it < options_.local_optimization_iterations; ++it) {
-        const std::vector<int> inliers = inlier_indices(best_model);
-        if (static_cast<int>(inliers.size()) <= s) return;
-        std::vector<Model> refined;
-        if (estimator_.EstimateNonMinimal(inliers, best_model, &refined) <= 0) return;
-        ++report.num_local_optimizations;
-        bool improved = false;
-        for (const Model& m : refined) improved = consider(m) || improved;
-        if (!improved) return;
-      }
-    };
-
-    // A challenger (see local_optimization_margin): its own local optimisation, until it beats the best model
-    // (then the best's) or stops improving.
-    auto challenge = [&](Model current, double current_cost) {
+    // Local optimisation from `current` (the best model, or a challenger: see local_optimization_margin) with
+    // MSAC cost `current_cost`: re-estimation on its inliers, kept while it lowers the cost, at most
+    // local_optimization_iterations times; any model better than the best becomes the best.
+    auto local_optimize_from = [&](Model current, double current_cost) {
       for (int it = 0; it < options_.local_optimization_iterations; ++it) {
         const std::vector<int> inliers = inlier_indices(current);
         if (static_cast<int>(inliers.size()) <= s) return;
@@ -179,21 +156,23 @@ class LoMsac {
         ++report.num_local_optimizations;
         bool improved = false;
         for (const Model& m : refined) {
-          if (consider(m)) {
-            local_optimize();
-            return;
-          }
-          int ignored = 0;
-          const double cost = score_model(m, current_cost, &ignored);
-          if (cost < current_cost) {
-            current = m;
-            current_cost = cost;
-            improved = true;
+          int count = 0;
+          const double cost = score_model(m, current_cost, &count);
+          if (!(cost < current_cost)) continue;
+          current = m;
+          current_cost = cost;
+          improved = true;
+          if (cost < best_score) {
+            best_score = cost;
+            best_inliers = count;
+            best_model = m;
           }
         }
         if (!improved) return;
       }
     };
+    auto local_optimize = [&]() { local_optimize_from(best_model, best_score); };
+
     std::vector<std::pair<Model, double>> challengers;
 
     int trial = 0;
@@ -220,7 +199,7 @@ class LoMsac {
       }
       if (!improved && !challengers.empty()) {
         const double before = best_score;
-        for (const auto& [m, cost] : challengers) challenge(m, cost);
+        for (const auto& [m, cost] : challengers) local_optimize_from(m, cost);
         improved = best_score < before;
       } else if (improved) {
         if (options_.local_optimization) local_optimize();
