@@ -112,8 +112,9 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
 // cell (no cell had fewer): planar_stereo N=100 50% 377 -> 380 of 400, pushbroom N=100 30% 296 -> 297 of 300.
 // Over 300-400 trials per cell at N = 100 (trial indices 0-299 / 0-399, a /tmp driver, the day's final code):
 // every pushbroom failure (50%: 68, 108, 116, 248, 289; 30%: 25, 110, 261) has its truth 0.12-1.34 deg from
-// coincidence. Planar stereo 50% fails 17 of 400: in 11 the refined wrong pose scores better than the truth's
-// own refinement by MSAC at RANSAC's threshold (it takes up 1-5 outliers), in 6 the truth's scores better (search);
+// coincidence. Planar stereo 50% failed 17 of 400 (16 since the local optimisation was unified, 105 passing):
+// in 11 the refined wrong pose scores better than the truth's own refinement by MSAC at RANSAC's threshold (it
+// takes up 1-5 outliers), in 6 the truth's scores better (search);
 // at a threshold of 2 sigma instead of 3.5 the truth's would win in 12 of the 17, but in 13 of them no model
 // within 0.5 deg of the truth ever reached local optimisation, and more samples (confidence 0.9999, 0.99999:
 // 383 -> 383, 384 of 400) or one more six-point start per sample (383 -> 386, +58% time on the axial bar) barely
