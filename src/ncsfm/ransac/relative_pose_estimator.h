@@ -62,7 +62,10 @@ int MinimalSampleSize(CameraClass camera_class, MinimalSolver solver);
 // and pushbroom (50%: one more), wall-time medians -3 to -20% (rig 30% 2.9 -> 2.5 ms, x-slit 50% 11.9 -> 11.6 ms); on
 // planar stereo (axial-finite) 394 / 400 and 377 / 400 against 394 and 378 with the 25 starts, but trial 1
 // of the matrix's 100 at 30% fails (it passed by the extra search of those starts; trial 126 goes the other
-// way), which would take that cell below 99%: so axial-finite keeps them.
+// way), which would take that cell below 99%: so axial-finite keeps them. Re-measured after the optimisation of
+// near-best hypotheses (ransac.h, local_optimization_margin): with the current-model start for axial-finite too,
+// planar stereo 395 / 400 at 30% either way (trial 1 passes now) and 382 / 400 at 50% against 384, the matrix's
+// 50% cell 97 -> 96 (trial 77): the exception stays, on that thin evidence.
 // The x-slit poses are extracted from the linear fit by refining from the current model's rotation instead of
 // the extraction's usual starts: for finite-infinite its multi-start scan (22% of a pushbroom run's
 // instructions; robust matrix, 10 trials N = 100 50%, callgrind: -15% for the whole run, the same successes
