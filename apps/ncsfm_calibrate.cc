@@ -413,10 +413,7 @@ int main(int argc, char** argv) {
                                                  data.rays2, FLAGS_threshold_deg / kRadToDeg, pose,
                                                  refined.report.cam2_from_cam1)) {
       refined.report.refined = false;
-      refine_message =
-          "refinement went into the coincident-planes valley of the x-slit-finite-infinite class (towards R n1 = "
-          "+-n2 and |t| -> inf, where the rotation about n2 and the translation across it are undetermined; |t| = " +
-          std::to_string(refined.report.cam2_from_cam1.translation.norm()) + "): the linear estimate is kept";
+      refine_message = ncsfm::CoincidentPlanesValleyMessage(pose, refined.report.cam2_from_cam1, "linear estimate");
       LOG(WARNING) << refine_message;
     }
     if (refined.report.refined) {

@@ -41,6 +41,13 @@ RobustCase MatrixTrial(RobustFamily family, int n, double outlier_ratio, int tri
   return c;
 }
 
+// EstimateRelativePoseRefined with default options and the trial's seed; false if it failed.
+bool RefineMatrixTrial(const RobustCase& c, uint64_t seed, RefinedRelativePoseReport* report) {
+  RefinedRelativePoseOptions options;
+  options.robust.ransac.random_seed = seed;
+  return EstimateRelativePoseRefined(options, c.rays1, c.rays2, report).ok();
+}
+
 // dt^T Sigma_t^-1 dt of the refined translation against the truth.
 double TranslationChi2(const RefineResult& refined, const Rigid3d& truth) {
   const Eigen::Vector3d dt = refined.cam2_from_cam1.translation - truth.translation;
@@ -206,10 +213,8 @@ TEST(EstimateRelativePoseRefined, PushbroomRefinementIntoTheCoincidentPlanesVall
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.3, 39, &seed);
   ASSERT_FALSE(c.rays1.empty());
-  RefinedRelativePoseOptions options;
-  options.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport report;
-  ASSERT_TRUE(EstimateRelativePoseRefined(options, c.rays1, c.rays2, &report).ok());
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &report));
   EXPECT_EQ(report.robust.two_view.camera_class, CameraClass::kXSlitFiniteInfinite);
   EXPECT_FALSE(report.refinement.refined);
   EXPECT_EQ(report.refinement.refine_status.code(), StatusCode::kDegenerate);
@@ -257,10 +262,8 @@ TEST(EstimateRelativePoseRefined, PushbroomSlideAlongTheValleyKeepsTheRobustEsti
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kPushbroom, 100, 0.5, 68, &seed);
   ASSERT_FALSE(c.rays1.empty());
-  RefinedRelativePoseOptions options;
-  options.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport report;
-  ASSERT_TRUE(EstimateRelativePoseRefined(options, c.rays1, c.rays2, &report).ok());
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &report));
   EXPECT_FALSE(report.refinement.refined);
   EXPECT_EQ(report.refinement.refine_status.code(), StatusCode::kDegenerate);
   EXPECT_EQ(report.refinement.cam2_from_cam1.translation, report.robust.two_view.best()->cam2_from_cam1.translation);

@@ -12,6 +12,7 @@
 #include "ncsfm/pose/cheirality.h"
 #include "ncsfm/solvers/central_relative_pose_5pt.h"
 #include "ncsfm/solvers/generalized_relative_pose_6pt.h"
+#include "ncsfm/util/random.h"
 
 namespace ncsfm {
 namespace {
@@ -84,12 +85,9 @@ std::vector<Eigen::Matrix3d> SpreadStarts(const std::vector<int>& sample, int co
   double u[3];
   for (double& x : u) {
     h = SplitMix64(h);
-    x = static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+    x = UnitIntervalFromBits(h);
   }
-  const double a = std::sqrt(1.0 - u[0]), b = std::sqrt(u[0]);
-  const Eigen::Quaterniond q(b * std::cos(2.0 * M_PI * u[2]), a * std::sin(2.0 * M_PI * u[1]),
-                             a * std::cos(2.0 * M_PI * u[1]), b * std::sin(2.0 * M_PI * u[2]));
-  const Eigen::Matrix3d rotation = q.toRotationMatrix();
+  const Eigen::Matrix3d rotation = ShoemakeQuaternion(u[0], u[1], u[2]).toRotationMatrix();
   std::vector<Eigen::Matrix3d> starts;
   for (int j = 0; j < count && j < 4; ++j) {
     Eigen::Vector3d signs = -Eigen::Vector3d::Ones();  // j = 1, 2, 3: rotation by pi about axis j - 1

@@ -222,10 +222,14 @@ Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid
   return Eigen::MatrixXd::Zero(6, 0);
 }
 
+double XSlitInfinitePlanesAngle(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2) {
+  const double angle = AngleBetweenVectors(cam2_from_cam1.rotation * n1, n2);
+  return std::min(angle, M_PI - angle);
+}
+
 bool XSlitInfinitePlanesCoincide(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2) {
   if (!(n1.squaredNorm() > 0.0) || !(n2.squaredNorm() > 0.0)) return false;
-  const double angle = AngleBetweenVectors(cam2_from_cam1.rotation * n1, n2);
-  return std::min(angle, M_PI - angle) < kPushbroomCoincidentPlanesRad;
+  return XSlitInfinitePlanesAngle(cam2_from_cam1, n1, n2) < kPushbroomCoincidentPlanesRad;
 }
 
 bool PoseCovarianceFromInformation(const Eigen::Matrix<double, 6, 6>& information, const Eigen::MatrixXd& unobservable,

@@ -108,6 +108,9 @@ Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid
 // of the plane of view i's ray directions (see UnobservablePoseDirections).
 inline constexpr double kPushbroomCoincidentPlanesRad = 1e-4;
 bool XSlitInfinitePlanesCoincide(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2);
+// The angle (radians, in [0, pi/2]) between the plane of view 1's ray directions moved into view 2 and view 2's:
+// the angle between R n1 and +-n2 (0 at R n1 = +-n2).
+double XSlitInfinitePlanesAngle(const Rigid3d& cam2_from_cam1, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2);
 
 // The covariance from the 6 x 6 pose information S (in the pose coordinates above, points eliminated) and the
 // unobservable motions U (6 x u, orthonormal, e.g. UnobservablePoseDirections):

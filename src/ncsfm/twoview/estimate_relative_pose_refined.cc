@@ -28,15 +28,11 @@ double InlierResidual(CameraClass camera_class, const Rigid3d& cam2_from_cam1, c
 
 // Keeps the robust estimate unrefined in place of *report's refinement (see EstimateRelativePoseRefined).
 void KeepRobustEstimate(const RobustRelativePoseReport& robust, InlierRefinementReport* report) {
-  const double slid_baseline = report->cam2_from_cam1.translation.norm();
   InlierRefinementReport kept;
   kept.cam2_from_cam1 = robust.two_view.best()->cam2_from_cam1;
-  kept.refine_status = Status(
-      StatusCode::kDegenerate,
-      "refinement went into the coincident-planes valley of the x-slit-finite-infinite class (towards R n1 = +-n2 "
-      "and |t| -> inf, where the rotation about n2 and the translation across it are undetermined; |t| = " +
-          std::to_string(slid_baseline) + " against " + std::to_string(kept.cam2_from_cam1.translation.norm()) +
-          " for the robust estimate): the robust estimate is kept, unrefined");
+  kept.refine_status =
+      Status(StatusCode::kDegenerate,
+             CoincidentPlanesValleyMessage(kept.cam2_from_cam1, report->cam2_from_cam1, "robust estimate"));
   kept.num_refinement_rounds = report->num_refinement_rounds;
   kept.inlier_mask = robust.inlier_mask;
   kept.num_inliers = robust.num_inliers;
@@ -174,13 +170,17 @@ bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const Canon
   if (in_valley(start_c)) return false;
   if (in_valley(refined_c)) return true;
   // Along the valley: the planes closed in and |t| grew, each by kValleySlideFactor or more.
-  auto coincidence_angle = [&](const Rigid3d& pose) {
-    const double angle = AngleBetweenVectors(pose.rotation * n1, n2);
-    return std::min(angle, M_PI - angle);
-  };
-  const double a_start = coincidence_angle(start_c), a_refined = coincidence_angle(refined_c);
+  const double a_start = XSlitInfinitePlanesAngle(start_c, n1, n2);
+  const double a_refined = XSlitInfinitePlanesAngle(refined_c, n1, n2);
   return a_refined < RelativePoseEstimator::kCoincidentPlanesGateRad && a_refined * kValleySlideFactor <= a_start &&
          refined_c.translation.norm() >= kValleySlideFactor * start_c.translation.norm();
+}
+
+std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& refined, const std::string& start_name) {
+  return "refinement went into the coincident-planes valley of the x-slit-finite-infinite class (towards R n1 = +-n2 "
+         "and |t| -> inf, where the rotation about n2 and the translation across it are undetermined; |t| = " +
+         std::to_string(refined.translation.norm()) + " against " + std::to_string(start.translation.norm()) +
+         " for the " + start_name + "): the " + start_name + " is kept, unrefined";
 }
 
 Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,

@@ -73,6 +73,9 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const CanonicalFrame& frame2,
                                        const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
                                        const Rigid3d& start, const Rigid3d& refined);
+// Why a refinement for which RefinedIntoCoincidentPlanesValley holds is not kept: `refined` and `start` as there,
+// `start_name` what the caller keeps instead (e.g. "robust estimate").
+std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& refined, const std::string& start_name);
 
 // ncsfm's robust two-view pipeline with refinement (issue 5): EstimateRelativePoseRobust (class detection,
 // canonical frames, LO-MSAC, linear fit on the inliers), then RefineRelativePoseOnInliers from its best

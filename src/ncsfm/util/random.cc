@@ -20,12 +20,8 @@ Eigen::Vector3d Random::UnitVector3() {
 }
 
 Eigen::Matrix3d Random::UniformRotation() {
-  // Uniform unit quaternion (Shoemake).
   const double u1 = Uniform(), u2 = Uniform(), u3 = Uniform();
-  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
-  const Eigen::Quaterniond q(b * std::cos(2 * M_PI * u3), a * std::sin(2 * M_PI * u2),
-                             a * std::cos(2 * M_PI * u2), b * std::sin(2 * M_PI * u3));
-  return q.normalized().toRotationMatrix();
+  return ShoemakeQuaternion(u1, u2, u3).normalized().toRotationMatrix();
 }
 
 Eigen::Matrix3d Random::RandomRotation(double max_angle_rad) {

@@ -1,6 +1,7 @@
 #ifndef NCSFM_UTIL_RANDOM_H_
 #define NCSFM_UTIL_RANDOM_H_
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -8,6 +9,17 @@
 #include <Eigen/Geometry>
 
 namespace ncsfm {
+
+// [0, 1) from the top 53 bits of a 64-bit random word.
+inline double UnitIntervalFromBits(uint64_t bits) { return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0); }
+
+// Shoemake's uniform unit quaternion (Haar measure on SO(3) for u1, u2, u3 uniform in [0, 1)); unit up to
+// round-off (not renormalised).
+inline Eigen::Quaterniond ShoemakeQuaternion(double u1, double u2, double u3) {
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return Eigen::Quaterniond(b * std::cos(2.0 * M_PI * u3), a * std::sin(2.0 * M_PI * u2),
+                            a * std::cos(2.0 * M_PI * u2), b * std::sin(2.0 * M_PI * u3));
+}
 
 // Seeded pseudo-random source. Deterministic by construction: the same seed gives the same
 // sequence on every platform (std::mt19937_64 is fully specified; the distributions below are
@@ -17,7 +29,7 @@ class Random {
   explicit Random(uint64_t seed = 0) : engine_(seed) {}
 
   // Uniform in [0, 1).
-  double Uniform() { return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0); }
+  double Uniform() { return UnitIntervalFromBits(engine_()); }
   // Uniform in [lo, hi).
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   // Uniform integer in [0, n), n > 0.
