@@ -154,12 +154,14 @@ TEST(EstimateRelativePoseRefined, InlierRoundsRecoverWhatTheLinearScaleMissed) {
 // RANSAC run settles on a neighbouring consensus with two outliers in it, and its refinement stays there
 // (rotation 1.27 deg off, MSAC score 1.041e-3); the second run finds the truth's consensus (0.14 deg, 0.980e-3).
 // (Trial 28 was this case until RANSAC's local optimisation of near-best challengers, ransac.h, found the
-// truth's consensus in the first run.)
+// truth's consensus in the first run.) Without the planar step (RefinedRelativePoseOptions::planar_scene),
+// which also takes the first run to the truth.
 TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 151, &seed);
   ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions one, two;
+  one.planar_scene = two.planar_scene = PlanarSceneMode::kOff;
   two.num_ransac_runs = 2;
   one.robust.ransac.random_seed = two.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport first, best;
@@ -185,12 +187,13 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
 // The same family, trial 28: with local optimisation of new bests only, RANSAC settles on a neighbouring
 // consensus (rotation 1.2 deg off) and the truth's basin, whose fresh hypotheses score worse than that polished
 // model, is never optimised; with the default margin (RansacOptions::local_optimization_margin) those
-// challengers are, and the first run finds the truth.
+// challengers are, and the first run finds the truth. Without the planar step, which also finds it.
 TEST(EstimateRelativePoseRefined, LocalOptimisationOfChallengersFindsTheTruthsConsensus) {
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 28, &seed);
   ASSERT_FALSE(c.rays1.empty());
   RefinedRelativePoseOptions with, without;
+  with.planar_scene = without.planar_scene = PlanarSceneMode::kOff;
   with.robust.ransac.random_seed = without.robust.ransac.random_seed = seed;
   without.robust.ransac.local_optimization_margin = 0.0;
   ASSERT_GT(with.robust.ransac.local_optimization_margin, 0.0);
@@ -289,6 +292,84 @@ TEST(EstimateRelativePoseRobust, PushbroomInlierFitInTheCoincidentPlanesValleyIs
   EXPECT_LT(RotationAngleBetween(pose.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI, 2.0);
 }
 
+// Robust matrix, planar_stereo N = 100, 50% outliers, trial 48: without the planar step the refined pose is a
+// neighbouring one (0.9 deg, direction 7 deg off) whose rays meet off the plane and that took up 3 outliers; the
+// plane through its triangulated inliers explains all but 3 of them, and the refinement with the points confined
+// to that plane goes to the truth and drops the outliers.
+TEST(EstimateRelativePoseRefined, PlanarSceneRefinementLeavesAPoseWhoseRaysMeetOffThePlane) {
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 48, &seed);
+  ASSERT_FALSE(c.rays1.empty());
+  RefinedRelativePoseOptions off;
+  off.planar_scene = PlanarSceneMode::kOff;
+  off.robust.ransac.random_seed = seed;
+  RefinedRelativePoseReport unconstrained, planar;
+  ASSERT_TRUE(EstimateRelativePoseRefined(off, c.rays1, c.rays2, &unconstrained).ok());
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &planar));
+  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
+    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
+  };
+  auto false_inliers = [&c](const RefinedRelativePoseReport& r) {
+    int n = 0;
+    for (size_t i = 0; i < c.is_outlier.size(); ++i) n += r.refinement.inlier_mask[i] && c.is_outlier[i];
+    return n;
+  };
+  EXPECT_FALSE(unconstrained.planar);
+  EXPECT_GT(rotation_error_deg(unconstrained), 0.7);
+  EXPECT_GE(false_inliers(unconstrained), 2);
+  ASSERT_TRUE(planar.planar);
+  EXPECT_LT(rotation_error_deg(planar), 0.3);
+  EXPECT_EQ(false_inliers(planar), 0);
+  EXPECT_TRUE(planar.refinement.refined);
+  EXPECT_TRUE(planar.refinement.refine_status.ok());
+  // The plane is the scene's: the true points in view 1's frame lie on it within 1% of its distance (7.5 m; the
+  // estimated scale |t| is 0.7% off, and the plane's distance scales with it).
+  for (size_t i = 0; i < c.points1.size(); ++i) {
+    EXPECT_NEAR(planar.scene_plane.normal.dot(c.points1[i]), planar.scene_plane.distance,
+                1e-2 * std::abs(planar.scene_plane.distance))
+        << i;
+  }
+  // The report is the planar model's: residuals, inliers and the covariance of the planar refinement.
+  int inliers = 0;
+  for (size_t i = 0; i < c.rays1.size(); ++i) {
+    const double e = PlanarAngularError(planar.refinement.cam2_from_cam1, planar.scene_plane, c.rays1[i], c.rays2[i]);
+    EXPECT_DOUBLE_EQ(planar.refinement.angular_errors_rad[i], e);
+    EXPECT_EQ(planar.refinement.inlier_mask[i], e < RobustRelativePoseOptions::kDefaultMaxAngularErrorRad) << i;
+    inliers += planar.refinement.inlier_mask[i];
+  }
+  EXPECT_EQ(planar.refinement.num_inliers, inliers);
+  EXPECT_EQ(static_cast<int>(planar.refinement.refinement.points1.size()), inliers);
+  ASSERT_TRUE(planar.refinement.refinement.has_covariance);
+  EXPECT_EQ(planar.refinement.refinement.covariance.num_observable, 6);
+  // A planar trial the unconstrained pipeline gets right stays right.
+  const RobustCase ok = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 0, &seed);
+  ASSERT_TRUE(RefineMatrixTrial(ok, seed, &planar));
+  EXPECT_TRUE(planar.planar);
+  EXPECT_LT(RotationAngleBetween(planar.refinement.cam2_from_cam1.rotation, ok.cam2_from_cam1.rotation) * 180.0 / M_PI,
+            0.3);
+}
+
+// A scene in depth (rig, robust matrix trial 0): no plane explains half the inliers, the planar step does not
+// apply, and the result is the one without it.
+TEST(EstimateRelativePoseRefined, NonPlanarSceneSkipsThePlanarStep) {
+  uint64_t seed = 0;
+  const RobustCase c = MatrixTrial(RobustFamily::kRig, 100, 0.5, 0, &seed);
+  ASSERT_FALSE(c.rays1.empty());
+  RefinedRelativePoseOptions off;
+  off.planar_scene = PlanarSceneMode::kOff;
+  off.robust.ransac.random_seed = seed;
+  RefinedRelativePoseReport with, without;
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &with));
+  ASSERT_TRUE(EstimateRelativePoseRefined(off, c.rays1, c.rays2, &without).ok());
+  EXPECT_FALSE(with.planar);
+  EXPECT_TRUE(with.refinement.cam2_from_cam1.rotation.isApprox(without.refinement.cam2_from_cam1.rotation, 0.0));
+  EXPECT_EQ(with.refinement.inlier_mask, without.refinement.inlier_mask);
+  ScenePlaneFit fit;
+  ASSERT_TRUE(FitScenePlane(with.refinement.cam2_from_cam1, c.rays1, c.rays2, with.refinement.inlier_mask,
+                            off.robust.ransac.max_error, seed, &fit));
+  EXPECT_LT(fit.num_supporting, 0.5 * with.refinement.num_inliers);
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;
@@ -300,6 +381,20 @@ TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   RefinedRelativePoseOptions no_run;
   no_run.num_ransac_runs = 0;
   EXPECT_EQ(EstimateRelativePoseRefined(no_run, scene.rays1, scene.rays2, &report).code(),
+            StatusCode::kInvalidArgument);
+  for (double support : {0.0, -0.5, 1.5, std::nan("")}) {
+    RefinedRelativePoseOptions bad_support;
+    bad_support.min_plane_support = support;
+    EXPECT_EQ(EstimateRelativePoseRefined(bad_support, scene.rays1, scene.rays2, &report).code(),
+              StatusCode::kInvalidArgument);
+    bad_support = RefinedRelativePoseOptions();
+    bad_support.min_planar_support = support;
+    EXPECT_EQ(EstimateRelativePoseRefined(bad_support, scene.rays1, scene.rays2, &report).code(),
+              StatusCode::kInvalidArgument);
+  }
+  RefinedRelativePoseOptions bad_mode;
+  bad_mode.planar_scene = static_cast<PlanarSceneMode>(7);
+  EXPECT_EQ(EstimateRelativePoseRefined(bad_mode, scene.rays1, scene.rays2, &report).code(),
             StatusCode::kInvalidArgument);
   InlierRefinementReport refined;
   EXPECT_EQ(RefineRelativePoseOnInliers(InlierRefinementOptions(), scene.rays1, scene.rays2, CameraClass::kNonCentral,

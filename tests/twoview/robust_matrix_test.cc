@@ -69,69 +69,26 @@ TEST_P(RobustMatrix, SucceedsInAtLeast99PercentOfTrials) {
   EXPECT_LE(made - successes, kMaxFailures);
 }
 
-// Cells below 99% over the full 100 trials (ncsfm_bench --preset=robust_matrix, README.md), measured (before ->
-// after 2 RANSAC runs, RefinedRelativePoseOptions::num_ransac_runs; trials 0-99 / fresh trials 100-199):
-//   pushbroom N=100 30%: 96 -> 97, 50%: 98 -> 98: the failing trials are poses near R n1 = n2 (the planes the
-//     rays of each view are parallel to brought into coincidence; 0.5-1.4 deg at the truth, against 2-86 deg in
-//     the trials that pass). There every in-class correspondence, outliers included, is explained exactly in
-//     the limit |t| -> inf, t ⟂ n2, R n1 = n2, so the gold-standard cost has no minimum there: refinement, and
-//     sometimes RANSAC, slides into that valley (R n1 = n2 to 0.003 deg, |t| 70-2500x the truth, cost 1e-4 of
-//     the noise level), also when refinement starts from the truth;
-//   planar_stereo N=100 50%: 96 -> 98 (fresh: 95 -> 97): two trials are a near-ambiguity of the plane seen by
-//     2 cameras (another pose 0.7-0.9 deg off with one or two outliers in its consensus scores as well as the
-//     truth's), which RANSAC's score cannot tell apart;
-//   planar_stereo N=1000 50%: 98 with one run (the default), 99 with two (fresh: 98 -> 99).
-// The default is one run (RefinedRelativePoseOptions: two runs fixed 4 of these 6 failures, made 2 new ones,
-// and double the time), so the "after" figures above apply with num_ransac_runs = 2.
-// The failures of trials 0-99 with one run, taken apart (2026-12-24: refinement from the truth on the true
-// inliers, RefineRelativePoseOnInliers, against the pipeline's result, by MSAC score; and the gold-standard cost
-// with |t| held at f |t_true|, the rest refined from the truth, on the true inliers, in units of sigma^2):
-//   pushbroom N=100 30%: trial 39 has no minimum near the truth: the cost falls from 35.7 at f = 1 (N - 6 = 64
-//     redundant constraints: 32 expected) to 9.3 at f = 1.5 and 2.5 at f = 3, the pose sliding into the valley
-//     above (direction 34 and 55 deg off); trials 25 and 76 have a shallow one near f = 1 (25: 26.5 at f = 1.2,
-//     33.7 at f = 2, then down again: 24.2 at 3, 0.45 at 30), which refinement from RANSAC's pose leaves (76's
-//     found pose scores better than the truth's by MSAC: 27.8 against 33.1 in units of the threshold squared);
-//     trial 55 is recall only (66 of 70 with the pose 0.06 deg off: 4 inliers at 1.08-1.35 thresholds under the
-//     refined pose, 0.63-0.96 under the truth; refinement from the truth keeps 67). A guard on how many
-//     shuffled pairs a pose explains (0.1% for the truth, 2-22% for these valley poses) moves too late: along
-//     the slide (one Ceres step at a time from trial 25's RANSAC pose, pairs of its inliers) it stays at 0 while
-//     the direction error passes 5 deg.
-//   planar_stereo N=100 50%: trials 28 and 72 are search (the truth's basin scores better, 52.0 against 54.2 and
-//     52.4 against 60.4), 98 a wrong pose that scores better (51.03 against 51.12), 64 the truth's own
-//     refinement ending 7.4 deg off in direction (tolerance 5.9) with one outlier in its consensus.
-// 2026-12-24, later: with the x-slit-finite-infinite minimal samples descending from randomised, spread starts
-// (ransac/relative_pose_estimator.cc, SpreadStarts) pushbroom N=100 went to 97 (30%: 25, 39, 55 fail as above;
-// 76 passes) and 99 (50%: trial 68 fails), so N=100 50% runs in CTest now. Then with the pipeline keeping the
-// robust estimate when refinement ends in the coincident-planes valley (twoview/estimate_relative_pose_refined.h)
-// trial 39 passes (30%: 98); trial 25's robust estimate is 1.27 deg off, and trial 68's, kept in place of a
-// refinement that slid to |t| 18x the truth, is 28 deg off in direction and 22% long.
-// 2026-12-24 (fourth session): with RANSAC also optimising hypotheses that come within a margin of the best
-// (RansacOptions::local_optimization_margin = 0.2) pushbroom N=100 30% went to 99 (trial 55 passes; 25 fails)
-// and runs in CTest now; planar_stereo N=100 30% 99 -> 100, 50% 96 -> 97 (28 passes), N=1000 30% 99 -> 100.
-// On fresh trials (a /tmp driver over RunRobustTrial, 300-400 per cell) the margin gained 1-5 successes per
-// cell (no cell had fewer): planar_stereo N=100 50% 377 -> 380 of 400, pushbroom N=100 30% 296 -> 297 of 300.
-// Over 300-400 trials per cell at N = 100 (trial indices 0-299 / 0-399, a /tmp driver, the day's final code):
-// every pushbroom failure (50%: 68, 108, 116, 248, 289; 30%: 25, 110, 261) has its truth 0.12-1.34 deg from
-// coincidence. Planar stereo 50% failed 17 of 400 (16 since the local optimisation was unified, 105 passing):
-// in 11 the refined wrong pose scores better than the truth's own refinement by MSAC at RANSAC's threshold (it
-// takes up 1-5 outliers), in 6 the truth's scores better (search);
-// at a threshold of 2 sigma instead of 3.5 the truth's would win in 12 of the 17, but in 13 of them no model
-// within 0.5 deg of the truth ever reached local optimisation, and more samples (confidence 0.9999, 0.99999:
-// 383 -> 383, 384 of 400) or one more six-point start per sample (383 -> 386, +58% time on the axial bar) barely
-// help: the truth's basin is rarely sampled.
-// They run as DISABLED_ (--gtest_also_run_disabled_tests) so that the suite stays green.
-bool BelowTarget(const Cell& c) {
-  const bool fifty = c.outlier_ratio > 0.4;
-  return c.family == RobustFamily::kPlanarStereo && fifty;
-}
-
-std::vector<Cell> Cells(bool below_target) {
+// History of the cells that were below 99% over the full 100 trials (ncsfm_bench --preset=robust_matrix):
+//   pushbroom N=100: the failing trials are poses near R n1 = n2 (the planes the rays of each view are parallel
+//     to brought into coincidence; 0.12-1.34 deg at the truth, against 2-86 deg in the trials that pass). There
+//     every in-class correspondence, outliers included, is explained exactly in the limit |t| -> inf, t ⟂ n2,
+//     R n1 = n2, so the gold-standard cost has no minimum there: refinement, and sometimes RANSAC, slides into
+//     that valley. Randomised spread starts for the minimal samples (ransac/relative_pose_estimator.cc), keeping
+//     the robust estimate when refinement ends in the valley (twoview/estimate_relative_pose_refined.h) and local
+//     optimisation of near-best challengers (RansacOptions::local_optimization_margin) took 30% from 96 to 99 and
+//     50% from 98 to 99; over 300 trials (a /tmp driver over RunRobustTrial) 297 and 295 pass.
+//   planar_stereo at 50% outliers (N=100: 96-97, N=1000: 97-98): another pose 0.7-1.5 deg off, with 1-5 outliers
+//     in its consensus, whose rays meet off the plane, scored better by MSAC than the truth (11 of 17 failures
+//     in 400 trials at N=100) or was all RANSAC found (6). Since the pipeline refines a planar scene with its
+//     points confined to the plane (RefinedRelativePoseOptions::planar_scene, 2026-12-24): 100 / 100 in every
+//     planar cell, and 400 / 400 (N=100 50%), 399 / 400 (N=100 30%: trial 146) over 400 trials.
+std::vector<Cell> Cells() {
   std::vector<Cell> cells;
   for (double outlier_ratio : {0.3, 0.5}) {
     for (RobustFamily f : AllRobustFamilies()) {
-      for (const Cell& c : {Cell{f, 100, outlier_ratio, kTrialsN100}, Cell{f, 1000, outlier_ratio, kTrialsN1000}}) {
-        if (BelowTarget(c) == below_target) cells.push_back(c);
-      }
+      cells.push_back(Cell{f, 100, outlier_ratio, kTrialsN100});
+      cells.push_back(Cell{f, 1000, outlier_ratio, kTrialsN1000});
     }
   }
   return cells;
@@ -142,8 +99,7 @@ std::string CellName(const ::testing::TestParamInfo<Cell>& info) {
          "_out" + std::to_string(static_cast<int>(std::lround(100.0 * info.param.outlier_ratio)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Matrix, RobustMatrix, ::testing::ValuesIn(Cells(false)), CellName);
-INSTANTIATE_TEST_SUITE_P(DISABLED_BelowTarget, RobustMatrix, ::testing::ValuesIn(Cells(true)), CellName);
+INSTANTIATE_TEST_SUITE_P(Matrix, RobustMatrix, ::testing::ValuesIn(Cells()), CellName);
 
 }  // namespace
 }  // namespace ncsfm

@@ -123,6 +123,13 @@ ceres::CostFunction* GoldStandardAngularError::Create(const Ray& ray1, const Ray
       new GoldStandardAngularError(ray1, ray2, point_scale));
 }
 
+ceres::CostFunction* PlanarGoldStandardAngularError::Create(const Ray& ray1, const Ray& ray2, const Eigen::Vector3d& c0,
+                                                            const Eigen::Vector3d& u0, const Eigen::Vector3d& v0,
+                                                            const Eigen::Vector3d& n0) {
+  return new ceres::AutoDiffCostFunction<PlanarGoldStandardAngularError, 4, kPoseBlockSize, 3, 2>(
+      new PlanarGoldStandardAngularError(ray1, ray2, c0, u0, v0, n0));
+}
+
 SampsonAngularError::SampsonAngularError(const Ray& ray1, const Ray& ray2) {
   a1_ = ray1.direction.normalized();
   b1_ = a1_.cross(ray1.origin);

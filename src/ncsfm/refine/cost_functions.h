@@ -150,6 +150,42 @@ class GoldStandardView2AngularError : public ceres::SizedCostFunction<2, kPoseBl
   double inv_scale_;
 };
 
+// Gold-standard error of one correspondence whose scene point lies on a scene plane (refine_planar_relative_pose.h).
+// The plane is parametrised about a fixed reference plane with unit normal n0 through c0, and orthonormal
+// (u0, v0, n0): its points are X(a, b) = c0 + a u0 + b v0 + (alpha a + beta b + gamma) n0, so the plane block is
+// (alpha, beta, gamma) (3, Euclidean; 0 is the reference plane) and the point block the point's coordinates
+// (a, b) on it (2). Residuals (4, radians): [AngleVector(ray1, X - o1); AngleVector(ray2, R X + t - o2)], the
+// angle vectors of GoldStandardAngularError with the point confined to the plane.
+class PlanarGoldStandardAngularError {
+ public:
+  PlanarGoldStandardAngularError(const Ray& ray1, const Ray& ray2, const Eigen::Vector3d& c0,
+                                 const Eigen::Vector3d& u0, const Eigen::Vector3d& v0, const Eigen::Vector3d& n0)
+      : ray1_(ray1), ray2_(ray2), c0_(c0), u0_(u0), v0_(v0), n0_(n0) {}
+
+  template <typename T>
+  bool operator()(const T* pose, const T* plane, const T* ab, T* residuals) const {
+    const T h = plane[0] * ab[0] + plane[1] * ab[1] + plane[2];
+    T x[3];
+    for (int k = 0; k < 3; ++k) x[k] = c0_(k) + ab[0] * u0_(k) + ab[1] * v0_(k) + h * n0_(k);
+    const T p1[3] = {x[0] - ray1_.origin(0), x[1] - ray1_.origin(1), x[2] - ray1_.origin(2)};
+    if (!internal::AngleVector(ray1_, p1, residuals)) return false;
+    T x2[3];
+    internal::RotateByPoseQuaternion(pose, x, x2);
+    const T p2[3] = {x2[0] + pose[4] - ray2_.origin(0), x2[1] + pose[5] - ray2_.origin(1),
+                     x2[2] + pose[6] - ray2_.origin(2)};
+    return internal::AngleVector(ray2_, p2, residuals + 2);
+  }
+
+  // AutoDiffCostFunction<PlanarGoldStandardAngularError, 4, kPoseBlockSize, 3, 2>. The caller owns the result.
+  static ceres::CostFunction* Create(const Ray& ray1, const Ray& ray2, const Eigen::Vector3d& c0,
+                                     const Eigen::Vector3d& u0, const Eigen::Vector3d& v0, const Eigen::Vector3d& n0);
+
+ private:
+  internal::ObservedRay ray1_;
+  internal::ObservedRay ray2_;
+  Eigen::Vector3d c0_, u0_, v0_, n0_;
+};
+
 // Sampson-like (first-order geometric) error of the generalised epipolar constraint, pose only.
 // With unit directions d_i, Plücker lines L_i = (d_i, d_i x o_i) (Sturm's b = a x p) and
 //   eps = L2^T E_n L1,  E_n = [[-[t]x R, R], [R, 0]]   (geometry/generalized_essential.h),

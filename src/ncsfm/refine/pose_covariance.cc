@@ -22,9 +22,9 @@ constexpr double kFastPathRankRcond = 1e-8;
 // Checks that `jacobian` has the layout of SchurComplementPoseInformation; *num_blocks receives the number of
 // residual blocks.
 bool CheckJacobianLayout(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block, int num_points,
-                         int* num_blocks) {
-  if (pose_size <= 0 || residuals_per_block <= 0 || num_points < 0) return false;
-  if (jacobian.num_cols != pose_size + 3 * num_points) return false;
+                         int point_size, int* num_blocks) {
+  if (pose_size <= 0 || residuals_per_block <= 0 || num_points < 0 || point_size <= 0) return false;
+  if (jacobian.num_cols != pose_size + point_size * num_points) return false;
   if (jacobian.num_rows % residuals_per_block != 0) return false;
   *num_blocks = jacobian.num_rows / residuals_per_block;
   if (num_points > 0 && *num_blocks != num_points) return false;
@@ -34,17 +34,17 @@ bool CheckJacobianLayout(const ceres::CRSMatrix& jacobian, int pose_size, int re
 // The pose columns *a and point columns *b (zero without points) of residual block `block`. Returns false if
 // the block touches another block's point.
 bool ExtractBlock(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block, int num_points,
-                  int block, Eigen::MatrixXd* a, Eigen::MatrixXd* b) {
+                  int point_size, int block, Eigen::MatrixXd* a, Eigen::MatrixXd* b) {
   a->setZero(residuals_per_block, pose_size);
-  b->setZero(residuals_per_block, 3);
-  const int point_col = pose_size + 3 * block;
+  b->setZero(residuals_per_block, point_size);
+  const int point_col = pose_size + point_size * block;
   for (int r = 0; r < residuals_per_block; ++r) {
     const int row = block * residuals_per_block + r;
     for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
       const int col = jacobian.cols[k];
       if (col < pose_size) {
         (*a)(r, col) = jacobian.values[k];
-      } else if (num_points > 0 && col >= point_col && col < point_col + 3) {
+      } else if (num_points > 0 && col >= point_col && col < point_col + point_size) {
         (*b)(r, col - point_col) = jacobian.values[k];
       } else {
         return false;
@@ -90,13 +90,15 @@ Eigen::MatrixXd PointResidualComplement(const Eigen::MatrixXd& b_in) {
 }  // namespace
 
 bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
-                                    int num_points, Eigen::MatrixXd* information) {
+                                    int num_points, Eigen::MatrixXd* information, int point_size) {
   int num_blocks = 0;
-  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, &num_blocks)) return false;
+  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, point_size, &num_blocks)) {
+    return false;
+  }
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(pose_size, pose_size);
   Eigen::MatrixXd a, b;
   for (int block = 0; block < num_blocks; ++block) {
-    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) {
+    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, point_size, block, &a, &b)) {
       return false;  // a block touching another block's point: not the layout described
     }
     if (num_points == 0) {
@@ -118,7 +120,7 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
                                      double sigma_rad, double min_reciprocal_condition_number,
                                      std::vector<CorrespondenceInfluence>* influences) {
   int num_blocks = 0;
-  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, &num_blocks)) return false;
+  if (!CheckJacobianLayout(jacobian, pose_size, residuals_per_block, num_points, 3, &num_blocks)) return false;
   if (static_cast<int>(residuals.size()) != jacobian.num_rows || !(sigma_rad > 0.0)) return false;
   if (information.rows() != pose_size || information.cols() != pose_size || !information.allFinite()) return false;
   if (unobservable.rows() != pose_size || unobservable.cols() >= pose_size || !unobservable.allFinite()) return false;
@@ -142,7 +144,7 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
   influences->assign(num_blocks, CorrespondenceInfluence());
   Eigen::MatrixXd a, b;
   for (int block = 0; block < num_blocks; ++block) {
-    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, block, &a, &b)) return false;
+    if (!ExtractBlock(jacobian, pose_size, residuals_per_block, num_points, 3, block, &a, &b)) return false;
     const Eigen::Map<const Eigen::VectorXd> r(residuals.data() + block * residuals_per_block, residuals_per_block);
     CorrespondenceInfluence& out = (*influences)[block];
     // N: orthonormal basis of the complement of range(B) (the identity without points).

@@ -30,10 +30,12 @@ struct PoseCovariance {
 // Information matrix J^T J of the pose-tangent parameters with the point blocks eliminated (Schur complement,
 // i.e. the marginal information of the pose):
 //   S = sum_i A_i^T A_i - A_i^T B_i (B_i^T B_i)^+ B_i^T A_i,
-// where A_i (pose columns) and B_i (point i's 3 columns) are the rows of residual block i. The jacobian's
-// columns are [pose tangent (pose_size); point 0 (3); point 1 (3); ...] and its rows residual block after
+// where A_i (pose columns) and B_i (point i's point_size columns) are the rows of residual block i. The jacobian's
+// columns are [pose tangent (pose_size); point 0 (point_size); point 1 (point_size); ...] and its rows residual block after
 // residual block (residuals_per_block rows each), block i involving point i; num_points = 0 means a
-// pose-only problem (S = J^T J). (B_i^T B_i)^+ drops the directions where B_i's singular values are below 1e-6
+// pose-only problem (S = J^T J). point_size: the number of columns of each point (3 for the homogeneous points of
+// the gold standard; 2 for points confined to a plane, refine_planar_relative_pose.h, whose "pose" columns are then
+// the pose and the plane). (B_i^T B_i)^+ drops the directions where B_i's singular values are below 1e-6
 // of its largest (a point whose position the data do not fix carries no information on the pose). Computed as
 // S = sum_i G_i^T G_i, G_i = N_i^T A_i, with N_i an orthonormal basis of the complement of range(B_i) found from
 // B_i itself (QR or SVD): equal in exact arithmetic, positive semi-definite always, and exact to rounding also
@@ -41,7 +43,7 @@ struct PoseCovariance {
 // The cost is linear in the number of blocks.
 // Returns false (and leaves *information untouched) if the layout does not match the matrix.
 bool SchurComplementPoseInformation(const ceres::CRSMatrix& jacobian, int pose_size, int residuals_per_block,
-                                    int num_points, Eigen::MatrixXd* information);
+                                    int num_points, Eigen::MatrixXd* information, int point_size = 3);
 
 // First-order regression diagnostics of one correspondence of a refined problem (points eliminated):
 //   leverage: h_i = tr(G_i S^+ G_i^T) in [0, 1], the share of the pose information that correspondence i

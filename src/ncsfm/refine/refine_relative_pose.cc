@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <sstream>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <ceres/loss_function.h>
@@ -20,6 +20,7 @@
 #include "ncsfm/pose/relative_pose_candidate.h"
 #include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/manifolds.h"
+#include "ncsfm/refine/refine_input.h"
 #include "ncsfm/util/dense_decompositions.h"
 
 namespace ncsfm {
@@ -27,8 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// |R^T R - I|_F above which an initial rotation is rejected.
-constexpr double kMaxRotationOrthonormalityError = 1e-6;
 // Central-infinite: largest angle (rad) of a ray from its view's mean direction.
 constexpr double kCentralInfiniteMaxSpreadRad = 1e-2;
 // Central-infinite: smallest beta = angle(R d1, d2) (rad) the orthographic manifold accepts.
@@ -36,24 +35,6 @@ constexpr double kMinOrthographicBetaRad = 1e-6;
 
 double Seconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
-}
-
-std::string Describe(const char* what, size_t index, const char* why) {
-  std::ostringstream s;
-  s << what << " " << index << " " << why;
-  return s.str();
-}
-
-Status ValidateRays(const std::vector<Ray>& rays, const char* view) {
-  for (size_t i = 0; i < rays.size(); ++i) {
-    if (!rays[i].origin.allFinite() || !rays[i].direction.allFinite()) {
-      return Status(StatusCode::kInvalidArgument, Describe(view, i, "has a non-finite origin or direction"));
-    }
-    if (!(rays[i].direction.squaredNorm() > 0.0)) {
-      return Status(StatusCode::kInvalidArgument, Describe(view, i, "has a zero direction"));
-    }
-  }
-  return Status::Ok();
 }
 
 // The common direction of parallel rays: the normalised mean of the unit directions. Fails if some ray
@@ -198,16 +179,12 @@ Status ValidateInput(const RefineOptions& options, const std::vector<Ray>& rays1
                                                     std::to_string(rays1.size()) + " vs " +
                                                     std::to_string(rays2.size()) + ")");
   }
-  Status status = ValidateRays(rays1, "ray of view 1");
+  Status status = internal::ValidateRefineRays(rays1, "ray of view 1");
   if (!status.ok()) return status;
-  status = ValidateRays(rays2, "ray of view 2");
+  status = internal::ValidateRefineRays(rays2, "ray of view 2");
   if (!status.ok()) return status;
-  const Eigen::Matrix3d& r = initial.rotation;
-  if (!r.allFinite() || !initial.translation.allFinite() ||
-      (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > kMaxRotationOrthonormalityError ||
-      !(r.determinant() > 0.0)) {
-    return Status(StatusCode::kInvalidArgument, "the initial pose is not finite or its rotation is not in SO(3)");
-  }
+  status = internal::ValidateInitialPose(initial);
+  if (!status.ok()) return status;
   const int k = PoseTangentSize(camera_class);
   if (static_cast<int>(rays1.size()) < k) {
     return Status(StatusCode::kUnderdetermined, std::to_string(rays1.size()) + " correspondences for the " +

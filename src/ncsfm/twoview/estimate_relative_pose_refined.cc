@@ -9,6 +9,7 @@
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/ransac/relative_pose_estimator.h"
 #include "ncsfm/refine/pose_covariance.h"
+#include "ncsfm/refine/refine_planar_relative_pose.h"
 
 namespace ncsfm {
 namespace {
@@ -38,6 +39,107 @@ void KeepRobustEstimate(const RobustRelativePoseReport& robust, InlierRefinement
   kept.num_inliers = robust.num_inliers;
   kept.angular_errors_rad = robust.angular_errors_rad;
   *report = std::move(kept);
+}
+
+// The planar refinement's result as the refinement of *report (see EstimateRelativePoseRefined): the pose,
+// inliers and residuals of (pose, plane) by PlanarAngularError, and the RefineResult of the planar solve on the
+// correspondences `subset` (points homogeneous, (X, 1) normalised).
+void KeepPlanarRefinement(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
+                          PlanarRefineResult planar, int rounds, InlierRefinementReport* report) {
+  InlierRefinementReport kept;
+  kept.cam2_from_cam1 = planar.cam2_from_cam1;
+  kept.refined = true;
+  kept.refine_status = Status::Ok();
+  kept.num_refinement_rounds = rounds;
+  const size_t n = rays1.size();
+  kept.inlier_mask.assign(n, 0);
+  kept.angular_errors_rad.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    kept.angular_errors_rad[i] = PlanarAngularError(planar.cam2_from_cam1, planar.plane, rays1[i], rays2[i]);
+    kept.inlier_mask[i] = kept.angular_errors_rad[i] < max_error;
+    kept.num_inliers += kept.inlier_mask[i];
+  }
+  RefineResult& r = kept.refinement;
+  r.cam2_from_cam1 = planar.cam2_from_cam1;
+  r.points1.reserve(planar.points1.size());
+  for (const Eigen::Vector3d& x : planar.points1) r.points1.push_back((Eigen::Vector4d() << x, 1.0).finished().normalized());
+  r.initial_cost = planar.initial_cost;
+  r.final_cost = planar.final_cost;
+  r.angular_errors_rad = std::move(planar.angular_errors_rad);
+  r.rms_angular_error_deg = planar.rms_angular_error_deg;
+  r.num_iterations = planar.num_iterations;
+  r.converged = planar.converged;
+  r.termination_type = std::move(planar.termination_type);
+  r.message = std::move(planar.message);
+  r.has_covariance = planar.has_covariance;
+  r.covariance_message = std::move(planar.covariance_message);
+  r.covariance = planar.covariance;
+  r.total_time_s = planar.total_time_s;
+  *report = std::move(kept);
+}
+
+// The planar step of EstimateRelativePoseRefined on the kept run's *report. Returns whether it replaced the
+// refinement.
+bool RefineOnScenePlane(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
+                        const std::vector<Ray>& rays2, RefinedRelativePoseReport* report) {
+  const CameraClass camera_class = report->robust.two_view.camera_class;
+  if (options.planar_scene != PlanarSceneMode::kDetect || camera_class == CameraClass::kCentralFinite ||
+      camera_class == CameraClass::kCentralInfinite) {
+    return false;
+  }
+  const InlierRefinementReport& current = report->refinement;
+  const double max_error = options.robust.ransac.max_error;
+  ScenePlaneFit fit;
+  if (current.num_inliers < 1 ||
+      !FitScenePlane(current.cam2_from_cam1, rays1, rays2, current.inlier_mask, max_error,
+                     options.robust.ransac.random_seed, &fit) ||
+      fit.num_supporting < options.min_plane_support * current.num_inliers) {
+    return false;
+  }
+  PlanarRefineOptions planar_options;
+  planar_options.max_num_iterations = options.refine.max_num_iterations;
+  planar_options.function_tolerance = options.refine.function_tolerance;
+  planar_options.gradient_tolerance = options.refine.gradient_tolerance;
+  planar_options.parameter_tolerance = options.refine.parameter_tolerance;
+  planar_options.num_threads = options.refine.num_threads;
+  planar_options.compute_covariance = options.refine.compute_covariance;
+  planar_options.noise_sigma_rad = options.refine.noise_sigma_rad;
+  planar_options.min_reciprocal_condition_number = options.refine.min_reciprocal_condition_number;
+  Rigid3d pose = current.cam2_from_cam1;
+  ScenePlane plane = fit.plane;
+  std::vector<char> mask = fit.inlier_mask;
+  PlanarRefineResult planar;
+  bool have = false;
+  int rounds = 0;
+  for (int round = 0; round < options.max_refinement_rounds; ++round) {
+    std::vector<Ray> in1, in2;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (!mask[i]) continue;
+      in1.push_back(rays1[i]);
+      in2.push_back(rays2[i]);
+    }
+    PlanarRefineResult r;
+    ++rounds;
+    if (!RefinePlanarRelativePose(planar_options, in1, in2, camera_class, pose, plane, &r).ok()) break;
+    pose = r.cam2_from_cam1;
+    plane = r.plane;
+    planar = std::move(r);
+    have = true;
+    bool same_set = true;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      const char inlier = PlanarAngularError(pose, plane, rays1[i], rays2[i]) < max_error;
+      same_set &= inlier == mask[i];
+      mask[i] = inlier;
+    }
+    if (same_set) break;
+  }
+  int num_planar_inliers = 0;
+  for (char m : mask) num_planar_inliers += m;
+  if (!have || num_planar_inliers < options.min_planar_support * current.num_inliers) return false;
+  report->planar = true;
+  report->scene_plane = planar.plane;
+  KeepPlanarRefinement(rays1, rays2, max_error, std::move(planar), rounds, &report->refinement);
+  return true;
 }
 
 }  // namespace
@@ -135,6 +237,18 @@ bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
     if (error) *error = "num_ransac_runs must be >= 1";
     return false;
   }
+  if (planar_scene != PlanarSceneMode::kOff && planar_scene != PlanarSceneMode::kDetect) {
+    if (error) *error = "unknown planar_scene mode";
+    return false;
+  }
+  if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
+    if (error) *error = "min_plane_support must be in (0, 1]";
+    return false;
+  }
+  if (!(min_planar_support > 0.0 && min_planar_support <= 1.0)) {
+    if (error) *error = "min_planar_support must be in (0, 1]";
+    return false;
+  }
   InlierRefinementOptions r;
   r.refine = refine;
   r.max_error = robust.ransac.max_error;
@@ -225,7 +339,12 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
       have = true;
     }
   }
-  if (!have) report->robust = std::move(first);
+  if (!have) {
+    report->robust = std::move(first);
+  } else if (RefineOnScenePlane(options, rays1, rays2, report)) {
+    report->msac_score = 0.0;
+    for (double e : report->refinement.angular_errors_rad) report->msac_score += std::min(e * e, max_error_sq);
+  }
   return report->status();
 }
 

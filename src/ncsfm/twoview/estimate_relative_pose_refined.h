@@ -8,6 +8,7 @@
 #include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/geometry/rigid3.h"
+#include "ncsfm/geometry/scene_plane.h"
 #include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 #include "ncsfm/util/status.h"
@@ -96,11 +97,29 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // Pushbroom (x-slit-finite-infinite) data: if refinement ends in the coincident-planes valley and the robust
 // estimate does not (RefinedIntoCoincidentPlanesValley above), the robust estimate is kept unrefined:
 // refinement.refined is false and refinement.refine_status is kDegenerate with the reason.
+//
+// Planar scenes (planar_scene = kDetect, the default; classes that observe the scale: not central): after the
+// run is kept, FitScenePlane (geometry/scene_plane.h) looks for a plane through the triangulated inliers. If one
+// explains at least min_plane_support of them (PlanarAngularError < max_error), the pose is refined again with
+// the scene confined to that plane (RefinePlanarRelativePose, refine/refine_planar_relative_pose.h), from the
+// refined pose and the plane's inliers among all correspondences, re-deciding them by PlanarAngularError up to
+// max_refinement_rounds times. The planar result replaces the other if its solve succeeded and it keeps at least
+// min_planar_support times as many inliers (a scene only partly on the plane keeps its unconstrained result); then `planar` is set in the report, `scene_plane` is the plane, and
+// refinement holds the planar pose, inliers, PlanarAngularError residuals and covariance (RefineResult: points
+// on the plane, no deletion test, options.refine's robust loss not applied). Why: a pose whose rays meet off the
+// plane also satisfies the generalised epipolar constraint; near a plane seen by a 2-camera rig such poses 0.7-1.5
+// deg from the truth took up 1-5 outliers and scored better than the truth (robust matrix, planar_stereo, 50%
+// outliers: 16 failures in 400 trials at N = 100 without this step, 1 with it; README.md).
+enum class PlanarSceneMode { kOff, kDetect };
+
 struct RefinedRelativePoseOptions {
   RobustRelativePoseOptions robust;
   RefineOptions refine;
   int max_refinement_rounds = 3;
   int num_ransac_runs = 1;  // >= 1
+  PlanarSceneMode planar_scene = PlanarSceneMode::kDetect;
+  double min_plane_support = 0.5;   // in (0, 1]
+  double min_planar_support = 0.9;  // in (0, 1]
 
   bool IsValid(std::string* error) const;
 };
@@ -110,6 +129,10 @@ struct RefinedRelativePoseReport {
   InlierRefinementReport refinement;   // the final pose and inliers
   int ransac_run = 0;                  // the run kept (0-based)
   double msac_score = 0.0;             // its score (radians^2, see RefinedRelativePoseOptions)
+  // The final pose comes from the planar refinement (RefinedRelativePoseOptions::planar_scene); then
+  // scene_plane is its plane, view-1 frame (n . X1 = d), and msac_score is over PlanarAngularError.
+  bool planar = false;
+  ScenePlane scene_plane;
 
   const Status& status() const { return robust.status(); }
 };
