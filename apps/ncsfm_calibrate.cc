@@ -68,6 +68,11 @@ DEFINE_int32(gold_standard_max_inliers, 100000, "With --refine_mode=auto: the la
 DEFINE_double(threshold_deg, 0.25,
               "Inlier threshold: angular error in degrees measured from each ray's origin. 0.25 deg is about "
               "3.5 px at f = 800 px (3 sigma at 1 px noise per axis), suiting 1-2 px on common cameras.");
+DEFINE_bool(planar_scene, true,
+            "With --ransac and gold-standard refinement: if a plane explains at least half of the refined inliers "
+            "(a calibration board, a wall), refine again with the scene points confined to it; kept if it keeps "
+            "90% as many inliers, and the result then has \"scene_plane\" (twoview/estimate_relative_pose_refined.h, "
+            "RefineOnScenePlane). The plane constrains each correspondence twice instead of once.");
 DEFINE_uint64(seed, 0, "Seed of the RANSAC sampler and the subsample (fixed default: runs are reproducible).");
 DEFINE_int32(max_iterations, 100000, "Maximum number of RANSAC samples.");
 
@@ -175,6 +180,7 @@ bool CheckFlags(std::vector<ncsfm::CameraClass>* classes, std::string* error) {
 struct Refinement {
   ncsfm::InlierRefinementReport report;
   std::string message;  // for the summary and the result file
+  bool gold_standard = false;
 };
 
 // RefineRelativePoseOnInliers (twoview/estimate_relative_pose_refined.h): the deletion test sets aside
@@ -199,6 +205,7 @@ Refinement RefineOnInliers(const ncsfm::internal::CalibrationInput& data, const 
     options.refine.deletion_test_alpha = 0.0;
   }
   Refinement r;
+  r.gold_standard = !sampson;
   const ncsfm::Status status =
       ncsfm::RefineRelativePoseOnInliers(options, data.rays1, data.rays2, camera_class, pose, inlier_mask, &r.report);
   const char* mode_name = sampson ? "Sampson" : "gold standard";
@@ -239,6 +246,11 @@ void PrintSummary(const ncsfm::CalibrationResult& result, const ncsfm::RelativeP
     std::printf("not observable:");
     for (const std::string& u : result.unobservable) std::printf(" %s", u.c_str());
     std::printf("\n");
+  }
+  if (result.scene_plane) {
+    const Eigen::Vector3d& n = result.scene_plane->normal;
+    std::printf("scene plane (view 1, n . X = d): n = (%.6f, %.6f, %.6f), d = %.6f\n", n.x(), n.y(), n.z(),
+                result.scene_plane->distance);
   }
   std::printf("RMS angular error over inliers: %.4f deg\n", result.rms_angular_error_deg);
   std::printf("%s\n", how.c_str());
@@ -402,6 +414,7 @@ int main(int argc, char** argv) {
   std::string refine_message = "not refined";
   std::optional<Eigen::Matrix<double, 6, 6>> covariance;
   unsigned unobservable = best.unobservable;
+  std::optional<ncsfm::CalibrationResult::Plane> scene_plane;
   if (FLAGS_refine) {
     const auto refine_start = std::chrono::steady_clock::now();
     Refinement refined = RefineOnInliers(data, inlier_mask, tv.camera_class, pose);
@@ -415,6 +428,21 @@ int main(int argc, char** argv) {
       refined.report.refined = false;
       refine_message = ncsfm::CoincidentPlanesValleyMessage(pose, refined.report.cam2_from_cam1, "linear estimate");
       LOG(WARNING) << refine_message;
+    }
+    // A planar scene: refined again with its points on the plane (RefineOnScenePlane).
+    if (refined.report.refined && FLAGS_ransac && FLAGS_planar_scene && refined.gold_standard) {
+      ncsfm::ScenePlaneRefinementOptions planar_options;
+      planar_options.max_error = threshold_rad;
+      planar_options.seed = FLAGS_seed;
+      ncsfm::ScenePlane plane;
+      if (ncsfm::RefineOnScenePlane(planar_options, data.rays1, data.rays2, tv.camera_class, &refined.report,
+                                    &plane)) {
+        scene_plane = ncsfm::CalibrationResult::Plane{plane.normal, plane.distance};
+        refine_message += "; refined again on the scene plane (" + std::to_string(refined.report.num_inliers) +
+                          " inliers, " + refined.report.refinement.termination_type + ")";
+        VLOG(1) << "planar scene: n = " << plane.normal.transpose() << ", d = " << plane.distance << ", "
+                << refined.report.num_inliers << " inliers";
+      }
     }
     if (refined.report.refined) {
       pose = refined.report.cam2_from_cam1;
@@ -446,6 +474,7 @@ int main(int argc, char** argv) {
   result.translation_scale_observable = ncsfm::IsScaleObservable(tv.camera_class);
   result.unobservable = UnobservableNames(unobservable);
   result.covariance = covariance;
+  result.scene_plane = scene_plane;
   if (tv.essential.matrix.size() > 0 && tv.essential.matrix.allFinite()) result.reduced_essential = tv.essential.matrix;
   if (tv.camera_class == ncsfm::CameraClass::kXSlitFiniteFinite ||
       tv.camera_class == ncsfm::CameraClass::kXSlitFiniteInfinite) {

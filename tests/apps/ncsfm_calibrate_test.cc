@@ -85,6 +85,39 @@ INSTANTIATE_TEST_SUITE_P(Families, CalibrateEndToEnd,
                                            Case{"spherical_mirror", 0.2}),
                          [](const auto& info) { return std::string(info.param.family); });
 
+// A plane seen by a 2-camera stereo bar (ncsfm_datagen --planar), 50% outliers: the tool refines the scene on
+// its plane and writes it ("scene_plane"); with --noplanar_scene it does not. Both poses are right on these
+// seeds; the planar one is the more accurate on average (tests/refine/refine_planar_relative_pose_test.cc).
+TEST(CalibratePlanarScene, RefinesOnThePlaneAndWritesIt) {
+  for (int seed : {1, 2}) {
+    const std::string prefix = TempDir() + "/planar" + std::to_string(seed);
+    const CommandResult gen = RunCommand(std::string(NCSFM_DATAGEN_BIN) +
+                                         " --family=stereo_bar --planar --num_correspondences=150 --noise_px=1 "
+                                         "--focal_px=800 --random_local_frames --outlier_ratio=0.5 --seed=" +
+                                         std::to_string(seed) + " --out=" + prefix);
+    ASSERT_EQ(gen.exit_code, 0) << gen.output;
+    CalibrationResult truth, planar, free;
+    std::string error;
+    ASSERT_TRUE(ReadCalibrationResult(prefix + ".truth.json", &truth, &error)) << error;
+    for (const bool on : {true, false}) {
+      const std::string out = prefix + (on ? ".planar.json" : ".free.json");
+      const CommandResult cal = RunCommand(std::string(NCSFM_CALIBRATE_BIN) + " --rays=" + prefix + ".rays --out=" +
+                                           out + (on ? "" : " --noplanar_scene"));
+      ASSERT_EQ(cal.exit_code, 0) << cal.output;
+      CalibrationResult& r = on ? planar : free;
+      ASSERT_TRUE(ReadCalibrationResult(out, &r, &error)) << error;
+      EXPECT_EQ(r.scene_plane.has_value(), on) << cal.output;
+      EXPECT_EQ(cal.output.find("scene plane") != std::string::npos, on) << cal.output;
+      EXPECT_LT(testing_calibrate::RotationErrorDeg(r.rotation, truth.rotation), 1.0) << cal.output;
+      EXPECT_LT((r.translation - truth.translation).norm(), 0.1 * truth.translation.norm()) << cal.output;
+      EXPECT_EQ(r.num_inliers, truth.num_inliers) << cal.output;
+      EXPECT_TRUE(r.covariance.has_value());
+    }
+    ASSERT_TRUE(planar.scene_plane.has_value());
+    EXPECT_GE(planar.scene_plane->distance, 0.0);
+  }
+}
+
 // Mahalanobis distance^2 of the rotation error of `r` from the truth under r's covariance (pose_covariance.h:
 // R_true = Exp([omega]x) R_est, omega first).
 double RotationChi2(const CalibrationResult& r, const CalibrationResult& truth) {

@@ -45,6 +45,7 @@ CalibrationResult FullResult() {
   e(3, 3) = -0.0;
   r.reduced_essential = e;
   r.xslit = CalibrationResult::XSlit{rng.Normal(), 1.0 / 3.0, std::numeric_limits<double>::denorm_min(), 2.0};
+  r.scene_plane = CalibrationResult::Plane{rng.UnitVector3(), -7.25 + 1e-13};
   r.timings_ms = {{"solve", 1.25}, {"refine", 30.0}, {"total", 0.1}};
   r.version = "0.1.0";
   r.message = "converged \xE2\x80\x94 4 of 50 inliers";  // UTF-8 em dash
@@ -91,6 +92,9 @@ TEST(ResultJson, RoundTripIsBitExactForEveryField) {
   EXPECT_TRUE(SameBits(back.xslit->y1, r.xslit->y1));
   EXPECT_TRUE(SameBits(back.xslit->w2, r.xslit->w2));
   EXPECT_TRUE(SameBits(back.xslit->y2, r.xslit->y2));
+  ASSERT_TRUE(back.scene_plane.has_value());
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(SameBits(back.scene_plane->normal(k), r.scene_plane->normal(k)));
+  EXPECT_TRUE(SameBits(back.scene_plane->distance, r.scene_plane->distance));
   EXPECT_EQ(back.timings_ms, r.timings_ms);
   EXPECT_EQ(back.version, r.version);
   EXPECT_EQ(back.message, r.message);
@@ -110,7 +114,8 @@ TEST(ResultJson, HasTheRayfileKeysWithTheirJsonTypesInOrder) {
   EXPECT_THAT(keys, ElementsAre("format", "camera_class", "camera_class_detail", "essential_size", "rotation",
                                 "translation", "num_correspondences", "num_inliers", "inliers",
                                 "rms_angular_error_deg", "translation_scale_observable", "unobservable",
-                                "covariance", "reduced_essential", "xslit", "timings_ms", "version", "message"));
+                                "covariance", "reduced_essential", "xslit", "scene_plane", "timings_ms", "version",
+                                "message"));
   EXPECT_TRUE(j["format"].is_number_integer());
   EXPECT_EQ(j["format"], 1);
   EXPECT_EQ(j["camera_class"], "x-slit");
@@ -131,6 +136,8 @@ TEST(ResultJson, HasTheRayfileKeysWithTheirJsonTypesInOrder) {
   EXPECT_TRUE(j["rms_angular_error_deg"].is_number_float());
   EXPECT_TRUE(j["translation_scale_observable"].is_boolean());
   EXPECT_EQ(j["xslit"]["y2"], 2.0);
+  ASSERT_EQ(j["scene_plane"]["normal"].size(), 3u);
+  EXPECT_EQ(j["scene_plane"]["distance"], -7.25 + 1e-13);
   EXPECT_EQ(j["timings_ms"]["refine"], 30.0);
 }
 
@@ -185,6 +192,7 @@ TEST(ResultJson, ReadsTheMinimalRayfileExampleAndIgnoresUnknownKeys) {
   EXPECT_FALSE(r.covariance.has_value());
   EXPECT_FALSE(r.reduced_essential.has_value());
   EXPECT_FALSE(r.xslit.has_value());
+  EXPECT_FALSE(r.scene_plane.has_value());
   EXPECT_TRUE(r.timings_ms.empty());
   // And the minimal result writes only the required keys.
   std::string json;
@@ -305,6 +313,16 @@ TEST(ResultJson, ReaderNamesTheOffendingKey) {
            "key 'xslit.y2': missing"},
           {"XSlitType", [](Json* j) { (*j)["xslit"] = Json::array({0, 1, 0, 1}); },
            "key 'xslit': expected an object with w1, y1, w2, y2"},
+          {"PlaneType", [](Json* j) { (*j)["scene_plane"] = Json::array({0, 0, 1, 2}); },
+           "key 'scene_plane': expected an object with normal and distance"},
+          {"PlaneNormalMissing", [](Json* j) { (*j)["scene_plane"] = {{"distance", 2}}; },
+           "key 'scene_plane.normal': missing"},
+          {"PlaneNormalSize", [](Json* j) { (*j)["scene_plane"] = {{"normal", {0, 1}}, {"distance", 2}}; },
+           "key 'scene_plane.normal': expected 3 numbers"},
+          {"PlaneDistanceMissing", [](Json* j) { (*j)["scene_plane"] = {{"normal", {0, 0, 1}}}; },
+           "key 'scene_plane.distance': missing"},
+          {"PlaneNotUnit", [](Json* j) { (*j)["scene_plane"] = {{"normal", {0, 0, 2}}, {"distance", 2}}; },
+           "key 'scene_plane.normal': is not of unit length (|n| = 2.000000)"},
           {"TimingType", [](Json* j) { (*j)["timings_ms"] = {{"solve", "fast"}}; },
            "key 'timings_ms.solve': expected a number"},
           {"TimingNegative", [](Json* j) { (*j)["timings_ms"] = {{"solve", -1}}; },
@@ -356,6 +374,8 @@ TEST(ResultJson, WriterRefusesNonFiniteAndInvalidResults) {
       {[&](CalibrationResult* r) { r->reduced_essential = Eigen::MatrixXd::Zero(3, 3); },
        "key 'reduced_essential': is 3x3, expected essential_size x essential_size = 4x4"},
       {[&](CalibrationResult* r) { r->xslit->y1 = nan; }, "key 'xslit': contains a number that is not finite"},
+      {[&](CalibrationResult* r) { r->scene_plane->distance = inf; },
+       "key 'scene_plane': contains a number that is not finite"},
       {[&](CalibrationResult* r) { r->timings_ms["solve"] = nan; }, "key 'timings_ms.solve': not a finite number >= 0"},
       {[&](CalibrationResult* r) { r->timings_ms[""] = 1.0; }, "key 'timings_ms': empty stage name"},
       {[&](CalibrationResult* r) { r->message = "bad \xFF byte"; }, "key 'message': not valid UTF-8"},

@@ -370,6 +370,67 @@ TEST(EstimateRelativePoseRefined, NonPlanarSceneSkipsThePlanarStep) {
   EXPECT_LT(fit.num_supporting, 0.5 * with.refinement.num_inliers);
 }
 
+// RefineOnScenePlane on its own: a scene 70% on a plane and 30% in depth (one camera and pose: two scenes of the
+// same seed, which draw the pose before the points) has a plane that explains most inliers, but the planar model
+// would lose the points in depth: the report is left as it is. On the planar part alone it is replaced.
+TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
+  SyntheticSceneOptions o;
+  o.camera_class = CameraClass::kNonCentral;
+  o.noise_rad = 1.0 / 800.0;
+  o.random_local_frames = true;
+  o.seed = 21;
+  o.num_correspondences = 35;
+  o.planar_scene = true;
+  const SyntheticScene planar = MakeSyntheticScene(o);
+  o.num_correspondences = 15;
+  o.planar_scene = false;
+  const SyntheticScene depth = MakeSyntheticScene(o);
+  ASSERT_TRUE(planar.cam2_from_cam1.rotation.isApprox(depth.cam2_from_cam1.rotation, 0.0));
+  std::vector<Ray> rays1 = planar.rays1, rays2 = planar.rays2;
+  rays1.insert(rays1.end(), depth.rays1.begin(), depth.rays1.end());
+  rays2.insert(rays2.end(), depth.rays2.begin(), depth.rays2.end());
+  const CameraClass c = CameraClass::kNonCentral;
+  InlierRefinementReport report;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
+                                          std::vector<char>(rays1.size(), 1), &report)
+                  .ok());
+  ASSERT_GE(report.num_inliers, 48);
+  const ScenePlaneRefinementOptions options;
+  ScenePlaneFit fit;
+  ASSERT_TRUE(FitScenePlane(report.cam2_from_cam1, rays1, rays2, report.inlier_mask, options.max_error, 0, &fit));
+  EXPECT_GE(fit.num_supporting, options.min_plane_support * report.num_inliers);
+  EXPECT_LT(fit.num_supporting, options.min_planar_support * report.num_inliers);
+  const InlierRefinementReport before = report;
+  ScenePlane plane;
+  plane.distance = -1.0;
+  EXPECT_FALSE(RefineOnScenePlane(options, rays1, rays2, c, &report, &plane));
+  EXPECT_EQ(report.inlier_mask, before.inlier_mask);
+  EXPECT_TRUE(report.cam2_from_cam1.rotation.isApprox(before.cam2_from_cam1.rotation, 0.0));
+  EXPECT_EQ(plane.distance, -1.0);
+
+  // The planar part alone: replaced, every correspondence a planar inlier.
+  InlierRefinementReport on_plane;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), planar.rays1, planar.rays2, c,
+                                          planar.cam2_from_cam1, std::vector<char>(planar.rays1.size(), 1), &on_plane)
+                  .ok());
+  InlierRefinementReport unchanged = on_plane;
+  EXPECT_TRUE(RefineOnScenePlane(options, planar.rays1, planar.rays2, c, &on_plane, &plane));
+  EXPECT_EQ(on_plane.num_inliers, 35);
+  EXPECT_TRUE(on_plane.refinement.has_covariance);
+  for (const Eigen::Vector3d& x : planar.points1) EXPECT_NEAR(plane.normal.dot(x), plane.distance, 0.05);
+  // Central classes, invalid options and sizes: false, nothing changed.
+  EXPECT_FALSE(RefineOnScenePlane(options, planar.rays1, planar.rays2, CameraClass::kCentralFinite, &unchanged,
+                                  &plane));
+  ScenePlaneRefinementOptions bad = options;
+  bad.min_plane_support = 0.0;
+  EXPECT_FALSE(bad.IsValid(nullptr));
+  EXPECT_FALSE(RefineOnScenePlane(bad, planar.rays1, planar.rays2, c, &unchanged, nullptr));
+  const std::vector<Ray> shorter(planar.rays2.begin(), planar.rays2.end() - 1);
+  EXPECT_FALSE(RefineOnScenePlane(options, planar.rays1, shorter, c, &unchanged, nullptr));
+  EXPECT_FALSE(unchanged.refinement.points1.empty());
+  EXPECT_EQ(unchanged.inlier_mask, std::vector<char>(35, 1));
+}
+
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {
   SyntheticSceneOptions scene_options;
   scene_options.num_correspondences = 40;

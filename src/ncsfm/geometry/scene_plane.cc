@@ -14,6 +14,15 @@ namespace {
 
 double Angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+// The same plane with distance >= 0 (n and d negated if needed).
+ScenePlane WithNonNegativeDistance(ScenePlane plane) {
+  if (plane.distance < 0.0) {
+    plane.normal = -plane.normal;
+    plane.distance = -plane.distance;
+  }
+  return plane;
+}
+
 // The least-squares plane of the points (normal: the eigenvector of the smallest eigenvalue of their scatter).
 ScenePlane LeastSquaresPlane(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -24,7 +33,7 @@ ScenePlane LeastSquaresPlane(const std::vector<Eigen::Vector3d>& points) {
   ScenePlane plane;
   plane.normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0).normalized();
   plane.distance = plane.normal.dot(centroid);
-  return plane;
+  return WithNonNegativeDistance(plane);
 }
 
 }  // namespace

@@ -11,7 +11,9 @@
 
 namespace ncsfm {
 
-// A plane of the scene, in the frame of view 1: {X : normal . X = distance}, |normal| = 1.
+// A plane of the scene, in the frame of view 1: {X : normal . X = distance}, |normal| = 1. The planes the library
+// estimates have distance >= 0 (the normal points away from the frame's origin; FitScenePlane,
+// RefinePlanarRelativePose).
 //
 // Two views of points on one plane constrain the pose more than the generalised epipolar constraint does: the
 // constraint only asks that each pair of rays meet, the plane also that they meet ON the plane, a second equation

@@ -122,6 +122,13 @@ OrderedJson ToJson(const CalibrationResult& r) {
     x["y2"] = r.xslit->y2;
     j["xslit"] = std::move(x);
   }
+  if (r.scene_plane.has_value()) {
+    OrderedJson p;
+    const Eigen::Vector3d& n = r.scene_plane->normal;
+    p["normal"] = OrderedJson::array({n.x(), n.y(), n.z()});
+    p["distance"] = r.scene_plane->distance;
+    j["scene_plane"] = std::move(p);
+  }
   if (!r.timings_ms.empty()) {
     OrderedJson t = OrderedJson::object();
     for (const auto& [stage, ms] : r.timings_ms) t[stage] = ms;
@@ -330,6 +337,20 @@ bool FromJson(const Json& j, CalibrationResult* r, std::string* reason) {
     }
     r->xslit = x;
   }
+  if (const Json* v = Find(j, "scene_plane")) {
+    if (!v->is_object()) return Fail("scene_plane", "expected an object with normal and distance", reason);
+    CalibrationResult::Plane p;
+    const Json* normal = Find(*v, "normal");
+    if (normal == nullptr) return Fail("scene_plane.normal", "missing", reason);
+    if (!normal->is_array() || normal->size() != 3) return Fail("scene_plane.normal", "expected 3 numbers", reason);
+    for (int k = 0; k < 3; ++k) {
+      if (!GetNumber((*normal)[k], "scene_plane.normal", &p.normal(k), reason)) return false;
+    }
+    const Json* distance = Find(*v, "distance");
+    if (distance == nullptr) return Fail("scene_plane.distance", "missing", reason);
+    if (!GetNumber(*distance, "scene_plane.distance", &p.distance, reason)) return false;
+    r->scene_plane = p;
+  }
   if (const Json* v = Find(j, "timings_ms")) {
     if (!v->is_object()) return Fail("timings_ms", "expected an object of numbers", reason);
     for (auto it = v->begin(); it != v->end(); ++it) {
@@ -469,6 +490,16 @@ bool ValidateCalibrationResult(const CalibrationResult& r, std::string* reason) 
     const CalibrationResult::XSlit& x = *r.xslit;
     if (!std::isfinite(x.w1) || !std::isfinite(x.y1) || !std::isfinite(x.w2) || !std::isfinite(x.y2)) {
       return Fail("xslit", "contains a number that is not finite", reason);
+    }
+  }
+  if (r.scene_plane.has_value()) {
+    const CalibrationResult::Plane& p = *r.scene_plane;
+    if (!p.normal.allFinite() || !std::isfinite(p.distance)) {
+      return Fail("scene_plane", "contains a number that is not finite", reason);
+    }
+    if (std::abs(p.normal.norm() - 1.0) > kRotationTolerance) {
+      return Fail("scene_plane.normal", "is not of unit length (|n| = " + std::to_string(p.normal.norm()) + ")",
+                  reason);
     }
   }
   for (const auto& [stage, ms] : r.timings_ms) {

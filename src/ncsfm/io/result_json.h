@@ -23,6 +23,8 @@
 //   "covariance": 6 rows of 6 numbers  (pose covariance, parameterisation chosen by the writer)
 //   "reduced_essential": k rows of k numbers, k = essential_size
 //   "xslit": {"w1", "y1", "w2", "y2"}  x-slit parameters W, Y (MATH.md §6) of view 1 and view 2
+//   "scene_plane": {"normal": [nx, ny, nz], "distance": d}  the plane the scene was refined on (n . X1 = d in
+//                                    the view-1 frame, |n| = 1 to kRotationTolerance), when it was
 //   "timings_ms": {"stage": milliseconds >= 0, ...}
 //   "version": string, "message": string
 // Other keys are accepted and ignored by the reader (RAYFILE: "more keys are welcome").
@@ -49,6 +51,11 @@ struct CalibrationResult {
   struct XSlit {
     double w1 = 0.0, y1 = 0.0, w2 = 0.0, y2 = 0.0;
   };
+  // A scene plane in the view-1 frame: n . X1 = d, |n| = 1 (geometry/scene_plane.h).
+  struct Plane {
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    double distance = 0.0;
+  };
 
   int format = 1;
   std::string camera_class;         // family: "central", "axial", "x-slit" or "non-central"
@@ -66,6 +73,7 @@ struct CalibrationResult {
   std::optional<Eigen::Matrix<double, 6, 6>> covariance;
   std::optional<Eigen::MatrixXd> reduced_essential;  // essential_size x essential_size
   std::optional<XSlit> xslit;
+  std::optional<Plane> scene_plane;
   std::map<std::string, double> timings_ms;
   std::string version;
   std::string message;

@@ -33,6 +33,10 @@ ScenePlane PlaneFromParameters(const double* p, const Eigen::Vector3d& c0, const
   ScenePlane plane;
   plane.normal = (n0 - p[0] * u0 - p[1] * v0).normalized();
   plane.distance = plane.normal.dot(c0 + p[2] * n0);
+  if (plane.distance < 0.0) {  // distance >= 0 (scene_plane.h)
+    plane.normal = -plane.normal;
+    plane.distance = -plane.distance;
+  }
   return plane;
 }
 

@@ -49,7 +49,7 @@ struct PlanarRefineOptions {
 
 struct PlanarRefineResult {
   Rigid3d cam2_from_cam1;  // refined pose, X2 = R X1 + t
-  ScenePlane plane;        // refined plane, view-1 frame
+  ScenePlane plane;        // refined plane, view-1 frame, distance >= 0
   // The refined scene points on the plane, view-1 frame, one per correspondence.
   std::vector<Eigen::Vector3d> points1;
   // Ceres' cost 0.5 sum (|theta_i1|^2 + |theta_i2|^2), radians^2, at the start and at the end.

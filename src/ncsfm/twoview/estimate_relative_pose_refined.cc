@@ -78,71 +78,32 @@ void KeepPlanarRefinement(const std::vector<Ray>& rays1, const std::vector<Ray>&
   *report = std::move(kept);
 }
 
-// The planar step of EstimateRelativePoseRefined on the kept run's *report. Returns whether it replaced the
-// refinement.
-bool RefineOnScenePlane(const RefinedRelativePoseOptions& options, const std::vector<Ray>& rays1,
-                        const std::vector<Ray>& rays2, RefinedRelativePoseReport* report) {
-  const CameraClass camera_class = report->robust.two_view.camera_class;
-  if (options.planar_scene != PlanarSceneMode::kDetect || camera_class == CameraClass::kCentralFinite ||
-      camera_class == CameraClass::kCentralInfinite) {
-    return false;
-  }
-  const InlierRefinementReport& current = report->refinement;
-  const double max_error = options.robust.ransac.max_error;
-  ScenePlaneFit fit;
-  if (current.num_inliers < 1 ||
-      !FitScenePlane(current.cam2_from_cam1, rays1, rays2, current.inlier_mask, max_error,
-                     options.robust.ransac.random_seed, &fit) ||
-      fit.num_supporting < options.min_plane_support * current.num_inliers) {
-    return false;
-  }
-  PlanarRefineOptions planar_options;
-  planar_options.max_num_iterations = options.refine.max_num_iterations;
-  planar_options.function_tolerance = options.refine.function_tolerance;
-  planar_options.gradient_tolerance = options.refine.gradient_tolerance;
-  planar_options.parameter_tolerance = options.refine.parameter_tolerance;
-  planar_options.num_threads = options.refine.num_threads;
-  planar_options.compute_covariance = options.refine.compute_covariance;
-  planar_options.noise_sigma_rad = options.refine.noise_sigma_rad;
-  planar_options.min_reciprocal_condition_number = options.refine.min_reciprocal_condition_number;
-  Rigid3d pose = current.cam2_from_cam1;
-  ScenePlane plane = fit.plane;
-  std::vector<char> mask = fit.inlier_mask;
-  PlanarRefineResult planar;
-  bool have = false;
-  int rounds = 0;
-  for (int round = 0; round < options.max_refinement_rounds; ++round) {
-    std::vector<Ray> in1, in2;
-    for (size_t i = 0; i < mask.size(); ++i) {
-      if (!mask[i]) continue;
-      in1.push_back(rays1[i]);
-      in2.push_back(rays2[i]);
-    }
-    PlanarRefineResult r;
-    ++rounds;
-    if (!RefinePlanarRelativePose(planar_options, in1, in2, camera_class, pose, plane, &r).ok()) break;
-    pose = r.cam2_from_cam1;
-    plane = r.plane;
-    planar = std::move(r);
-    have = true;
-    bool same_set = true;
-    for (size_t i = 0; i < mask.size(); ++i) {
-      const char inlier = PlanarAngularError(pose, plane, rays1[i], rays2[i]) < max_error;
-      same_set &= inlier == mask[i];
-      mask[i] = inlier;
-    }
-    if (same_set) break;
-  }
-  int num_planar_inliers = 0;
-  for (char m : mask) num_planar_inliers += m;
-  if (!have || num_planar_inliers < options.min_planar_support * current.num_inliers) return false;
-  report->planar = true;
-  report->scene_plane = planar.plane;
-  KeepPlanarRefinement(rays1, rays2, max_error, std::move(planar), rounds, &report->refinement);
-  return true;
+// The planar step's options from the pipeline's.
+ScenePlaneRefinementOptions PlanarStepOptions(const RefinedRelativePoseOptions& options) {
+  ScenePlaneRefinementOptions o;
+  o.max_error = options.robust.ransac.max_error;
+  o.min_plane_support = options.min_plane_support;
+  o.min_planar_support = options.min_planar_support;
+  o.max_refinement_rounds = options.max_refinement_rounds;
+  o.seed = options.robust.ransac.random_seed;
+  o.refine = PlanarRefineOptionsFrom(options.refine);
+  return o;
 }
 
 }  // namespace
+
+PlanarRefineOptions PlanarRefineOptionsFrom(const RefineOptions& refine) {
+  PlanarRefineOptions p;
+  p.max_num_iterations = refine.max_num_iterations;
+  p.function_tolerance = refine.function_tolerance;
+  p.gradient_tolerance = refine.gradient_tolerance;
+  p.parameter_tolerance = refine.parameter_tolerance;
+  p.num_threads = refine.num_threads;
+  p.compute_covariance = refine.compute_covariance;
+  p.noise_sigma_rad = refine.noise_sigma_rad;
+  p.min_reciprocal_condition_number = refine.min_reciprocal_condition_number;
+  return p;
+}
 
 bool InlierRefinementOptions::IsValid(std::string* error) const {
   std::string e;
@@ -227,6 +188,83 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
   return Status::Ok();
 }
 
+bool ScenePlaneRefinementOptions::IsValid(std::string* error) const {
+  std::string e;
+  if (!refine.IsValid(&e)) {
+    if (error) *error = "refine: " + e;
+    return false;
+  }
+  if (!(max_error > 0.0) || !std::isfinite(max_error)) {
+    if (error) *error = "max_error must be positive and finite";
+    return false;
+  }
+  if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
+    if (error) *error = "min_plane_support must be in (0, 1]";
+    return false;
+  }
+  if (!(min_planar_support > 0.0 && min_planar_support <= 1.0)) {
+    if (error) *error = "min_planar_support must be in (0, 1]";
+    return false;
+  }
+  if (max_refinement_rounds < 1) {
+    if (error) *error = "max_refinement_rounds must be >= 1";
+    return false;
+  }
+  return true;
+}
+
+bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::vector<Ray>& rays1,
+                        const std::vector<Ray>& rays2, CameraClass camera_class, InlierRefinementReport* report,
+                        ScenePlane* plane_out) {
+  if (!options.IsValid(nullptr) || camera_class == CameraClass::kCentralFinite ||
+      camera_class == CameraClass::kCentralInfinite || rays2.size() != rays1.size() ||
+      report->inlier_mask.size() != rays1.size()) {
+    return false;
+  }
+  const InlierRefinementReport& current = *report;
+  const double max_error = options.max_error;
+  ScenePlaneFit fit;
+  if (current.num_inliers < 1 ||
+      !FitScenePlane(current.cam2_from_cam1, rays1, rays2, current.inlier_mask, max_error, options.seed, &fit) ||
+      fit.num_supporting < options.min_plane_support * current.num_inliers) {
+    return false;
+  }
+  Rigid3d pose = current.cam2_from_cam1;
+  ScenePlane plane = fit.plane;
+  std::vector<char> mask = fit.inlier_mask;
+  PlanarRefineResult planar;
+  bool have = false;
+  int rounds = 0;
+  for (int round = 0; round < options.max_refinement_rounds; ++round) {
+    std::vector<Ray> in1, in2;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (!mask[i]) continue;
+      in1.push_back(rays1[i]);
+      in2.push_back(rays2[i]);
+    }
+    PlanarRefineResult r;
+    ++rounds;
+    if (!RefinePlanarRelativePose(options.refine, in1, in2, camera_class, pose, plane, &r).ok()) break;
+    pose = r.cam2_from_cam1;
+    plane = r.plane;
+    planar = std::move(r);
+    have = true;
+    bool same_set = true;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      const char inlier = PlanarAngularError(pose, plane, rays1[i], rays2[i]) < max_error;
+      same_set &= inlier == mask[i];
+      mask[i] = inlier;
+    }
+    if (same_set) break;
+  }
+  int num_planar_inliers = 0;
+  for (char m : mask) num_planar_inliers += m;
+  if (!have || num_planar_inliers < options.min_planar_support * current.num_inliers) return false;
+  if (plane_out != nullptr) *plane_out = planar.plane;
+  KeepPlanarRefinement(rays1, rays2, max_error, std::move(planar), rounds, report);
+  return true;
+}
+
 bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
   std::string e;
   if (!robust.IsValid(&e)) {
@@ -241,12 +279,8 @@ bool RefinedRelativePoseOptions::IsValid(std::string* error) const {
     if (error) *error = "unknown planar_scene mode";
     return false;
   }
-  if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
-    if (error) *error = "min_plane_support must be in (0, 1]";
-    return false;
-  }
-  if (!(min_planar_support > 0.0 && min_planar_support <= 1.0)) {
-    if (error) *error = "min_planar_support must be in (0, 1]";
+  if (!PlanarStepOptions(*this).IsValid(&e)) {
+    if (error) *error = "planar step: " + e;
     return false;
   }
   InlierRefinementOptions r;
@@ -341,7 +375,10 @@ Status EstimateRelativePoseRefined(const RefinedRelativePoseOptions& options, co
   }
   if (!have) {
     report->robust = std::move(first);
-  } else if (RefineOnScenePlane(options, rays1, rays2, report)) {
+  } else if (options.planar_scene == PlanarSceneMode::kDetect &&
+             RefineOnScenePlane(PlanarStepOptions(options), rays1, rays2, report->robust.two_view.camera_class,
+                                &report->refinement, &report->scene_plane)) {
+    report->planar = true;
     report->msac_score = 0.0;
     for (double e : report->refinement.angular_errors_rad) report->msac_score += std::min(e * e, max_error_sq);
   }

@@ -1,6 +1,7 @@
 #ifndef NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_REFINED_H_
 #define NCSFM_TWOVIEW_ESTIMATE_RELATIVE_POSE_REFINED_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/geometry/rigid3.h"
 #include "ncsfm/geometry/scene_plane.h"
+#include "ncsfm/refine/refine_planar_relative_pose.h"
 #include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/twoview/estimate_relative_pose_robust.h"
 #include "ncsfm/util/status.h"
@@ -78,6 +80,37 @@ bool RefinedIntoCoincidentPlanesValley(const CanonicalFrame& frame1, const Canon
 // `start_name` what the caller keeps instead (e.g. "robust estimate").
 std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& refined, const std::string& start_name);
 
+// The planar step of EstimateRelativePoseRefined (below), for callers with their own refinement (ncsfm_calibrate).
+// Given a refinement *report of rays1[i] <-> rays2[i] (pose X2 = R X1 + t, local frames; inliers by
+// AngularError < max_error, e.g. from RefineRelativePoseOnInliers), FitScenePlane (geometry/scene_plane.h) looks
+// for a plane through the triangulated inliers. If one explains at least min_plane_support of them
+// (PlanarAngularError < max_error), the pose is refined with the scene confined to that plane
+// (RefinePlanarRelativePose, refine/refine_planar_relative_pose.h) on the plane's inliers among ALL
+// correspondences, which are re-decided by PlanarAngularError under the result up to max_refinement_rounds
+// times. If a solve succeeded and the final planar inliers number at least min_planar_support times the
+// report's, *report is replaced by the planar model (pose; inliers, num_inliers and angular_errors_rad by
+// PlanarAngularError over all correspondences; refinement: the last planar solve on its correspondences, points
+// (X, 1) normalised, covariance with the plane marginalised; rejected empty: no deletion test), *plane receives
+// the plane (view-1 frame; may be null) and true is returned. Otherwise (central classes, which do not observe
+// the scale; no plane; a failed solve; too few planar inliers: a scene only partly on the plane; invalid options
+// or sizes) false and nothing changes.
+struct ScenePlaneRefinementOptions {
+  double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
+  double min_plane_support = 0.5;   // in (0, 1]
+  double min_planar_support = 0.9;  // in (0, 1]
+  int max_refinement_rounds = 3;    // >= 1
+  uint64_t seed = 0;                // FitScenePlane's samples
+  PlanarRefineOptions refine;
+
+  bool IsValid(std::string* error) const;
+};
+bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::vector<Ray>& rays1,
+                        const std::vector<Ray>& rays2, CameraClass camera_class, InlierRefinementReport* report,
+                        ScenePlane* plane);
+// The planar refinement's options that correspond to a RefineOptions (iterations, tolerances, threads,
+// covariance, noise level, condition number; the robust loss, mode, solver and deletion test do not apply).
+PlanarRefineOptions PlanarRefineOptionsFrom(const RefineOptions& refine);
+
 // ncsfm's robust two-view pipeline with refinement (issue 5): EstimateRelativePoseRobust (class detection,
 // canonical frames, LO-MSAC, linear fit on the inliers), then RefineRelativePoseOnInliers from its best
 // candidate and inliers, with the same threshold (options.robust.ransac.max_error).
@@ -98,18 +131,13 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // estimate does not (RefinedIntoCoincidentPlanesValley above), the robust estimate is kept unrefined:
 // refinement.refined is false and refinement.refine_status is kDegenerate with the reason.
 //
-// Planar scenes (planar_scene = kDetect, the default; classes that observe the scale: not central): after the
-// run is kept, FitScenePlane (geometry/scene_plane.h) looks for a plane through the triangulated inliers. If one
-// explains at least min_plane_support of them (PlanarAngularError < max_error), the pose is refined again with
-// the scene confined to that plane (RefinePlanarRelativePose, refine/refine_planar_relative_pose.h), from the
-// refined pose and the plane's inliers among all correspondences, re-deciding them by PlanarAngularError up to
-// max_refinement_rounds times. The planar result replaces the other if its solve succeeded and it keeps at least
-// min_planar_support times as many inliers (a scene only partly on the plane keeps its unconstrained result); then `planar` is set in the report, `scene_plane` is the plane, and
-// refinement holds the planar pose, inliers, PlanarAngularError residuals and covariance (RefineResult: points
-// on the plane, no deletion test, options.refine's robust loss not applied). Why: a pose whose rays meet off the
+// Planar scenes (planar_scene = kDetect, the default): after the run is kept, RefineOnScenePlane (above) with
+// max_error = robust.ransac.max_error, this struct's min_plane_support, min_planar_support and
+// max_refinement_rounds, the RANSAC seed and PlanarRefineOptionsFrom(refine). If it replaces the refinement,
+// `planar` is set in the report and `scene_plane` is the plane. Why: a pose whose rays meet off the
 // plane also satisfies the generalised epipolar constraint; near a plane seen by a 2-camera rig such poses 0.7-1.5
 // deg from the truth took up 1-5 outliers and scored better than the truth (robust matrix, planar_stereo, 50%
-// outliers: 16 failures in 400 trials at N = 100 without this step, 1 with it; README.md).
+// outliers: 16 failures in 400 trials at N = 100 without this step, none with it; README.md).
 enum class PlanarSceneMode { kOff, kDetect };
 
 struct RefinedRelativePoseOptions {
