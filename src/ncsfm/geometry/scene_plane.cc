@@ -79,7 +79,7 @@ bool FitScenePlane(const Rigid3d& cam2_from_cam1, const std::vector<Ray>& rays1,
   if (rays2.size() != n || mask.size() != n || !(max_error > 0.0)) return false;
   const Rigid3d cam1_from_cam2 = cam2_from_cam1.Inverse();
   std::vector<Eigen::Vector3d> points;
-  std::vector<size_t> index;
+  std::vector<double> ranges;  // from the ray-1 origin
   for (size_t i = 0; i < n; ++i) {
     if (!mask[i]) continue;
     TwoRayTriangulation tri;
@@ -88,12 +88,14 @@ bool FitScenePlane(const Rigid3d& cam2_from_cam1, const std::vector<Ray>& rays1,
       continue;
     }
     points.push_back(tri.point);
-    index.push_back(i);
+    ranges.push_back((tri.point - rays1[i].origin).norm());
   }
   const size_t m = points.size();
   if (m < 3) return false;
+  // A point is near a plane if its distance from it, seen from its ray-1 origin, is below max_error: a dot
+  // product per point and sample, where PlanarAngularError costs two intersections and two angles.
   auto near = [&](const ScenePlane& p, size_t k) {
-    return PlanarAngularError(cam2_from_cam1, p, rays1[index[k]], rays2[index[k]]) < max_error;
+    return std::abs(p.normal.dot(points[k]) - p.distance) < max_error * ranges[k];
   };
   Random rng(seed);
   ScenePlane best;
