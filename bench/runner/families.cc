@@ -37,6 +37,7 @@ constexpr FamilyInfo kFamilies[] = {
     {Family::kGridFisheye, "grid-fisheye", CameraClass::kCentralFinite, "generic_grid_fisheye"},
     {Family::kGridAxial, "grid-axial", CameraClass::kAxialFinite, "generic_grid_axial"},
     {Family::kGridNonCentral, "grid-noncentral", CameraClass::kNonCentral, "generic_grid_noncentral"},
+    {Family::kPlanarStereo, "planar-stereo", CameraClass::kAxialFinite},
 };
 
 const FamilyInfo& Info(Family family) {
@@ -71,7 +72,8 @@ SyntheticCamera MakeCamera(Family family, Random* rng) {
       camera = SyntheticCamera::Random(CameraClass::kNonCentral, rng);
       camera.rig_centres.clear();
       return camera;
-    case Family::kStereoBar: {
+    case Family::kStereoBar:
+    case Family::kPlanarStereo: {
       // Two central cameras on the z axis: an axial camera whose axis is the baseline.
       camera = SyntheticCamera::Random(CameraClass::kAxialFinite, rng);
       const double h = camera.axis_half_length;
@@ -249,6 +251,7 @@ bool MakeTrial(Family family, const SceneParameters& parameters, uint64_t seed, 
   options.min_translation = parameters.min_translation;
   options.max_translation = parameters.max_translation;
   options.random_local_frames = parameters.random_local_frames;
+  options.planar_scene = family == Family::kPlanarStereo;
   options.seed = rng.engine()();
   const SyntheticScene scene = MakeSyntheticScene(options, camera);
 

@@ -41,6 +41,8 @@ enum class Family {
   kGridFisheye,             // "grid-fisheye": central-finite, calibrated from a fisheye
   kGridAxial,               // "grid-axial": axial-finite, a fisheye with a moving entrance pupil
   kGridNonCentral,          // "grid-noncentral": non-central, a fisheye with a tangential pupil shift
+  // A planar scene (issue 5's robust matrix has it too, data_gen/robust_matrix.h):
+  kPlanarStereo,            // "planar-stereo": the stereo bar's 2 cameras, every scene point on one plane
 };
 // Left out of the benchmark: the GLC orthographic (central-infinite like "orthographic": only 4 of 7 pose
 // components are observable, MATH.md §5), the GLC bilinear (non-central only nominally: a linear congruence

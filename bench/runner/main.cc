@@ -122,7 +122,7 @@ struct Preset {
 // each minimal/linear solver followed by optimize_nonlinear, on the product grid below. RANSAC is capped at
 // 10,000 samples (about 1 s for ncsfm's 17-ray samples at 50% outliers) so that every call ends within the CPU
 // budget of 1 s instead of being abandoned.
-constexpr const char* kRobustFamilies = "rig,random-rays,stereo-bar,x-slit,pushbroom,pinhole";
+constexpr const char* kRobustFamilies = "rig,random-rays,stereo-bar,planar-stereo,x-slit,pushbroom,pinhole";
 constexpr const char* kRobustMethods =
     "ncsfm_ransac,ncsfm_refined,opengv_ransac_6pt_nl,opengv_ransac_ge_nl,opengv_ransac_17pt_nl";
 

@@ -21,9 +21,10 @@ TEST(Families, NamesRoundTrip) {
     ASSERT_TRUE(FamilyFromName(FamilyName(f)).has_value());
     EXPECT_EQ(*FamilyFromName(FamilyName(f)), f);
   }
-  EXPECT_EQ(names.size(), 17u);
+  EXPECT_EQ(names.size(), 18u);
   EXPECT_FALSE(FamilyFromName("fisheye").has_value());
   EXPECT_EQ(FamilyCameraClass(Family::kStereoBar), CameraClass::kAxialFinite);
+  EXPECT_EQ(FamilyCameraClass(Family::kPlanarStereo), CameraClass::kAxialFinite);
   EXPECT_EQ(FamilyCameraClass(Family::kPushbroomPerpendicular), CameraClass::kXSlitFiniteInfinite);
   EXPECT_EQ(FamilyCameraClass(Family::kRandomRays), CameraClass::kNonCentral);
 }
