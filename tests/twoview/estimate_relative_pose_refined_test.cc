@@ -32,6 +32,9 @@ SyntheticWorld SphericalMirrorSeed7() {
   return world;
 }
 
+// The seed of the relief scene of RefineOnScenePlane.MisfitTestKeepsTheUnconstrainedModelOfAReliefScene.
+constexpr uint64_t kReliefSceneSeed = 1;
+
 // Trial `trial` of a robust-matrix cell (data_gen/robust_matrix.h) and its seed.
 RobustCase MatrixTrial(RobustFamily family, int n, double outlier_ratio, int trial, uint64_t* seed) {
   *seed = RobustTrialSeed(family, n, outlier_ratio, trial);
@@ -429,6 +432,59 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
   EXPECT_FALSE(RefineOnScenePlane(options, planar.rays1, shorter, c, &unchanged, nullptr));
   EXPECT_FALSE(unchanged.refinement.points1.empty());
   EXPECT_EQ(unchanged.inlier_mask, std::vector<char>(35, 1));
+}
+
+// A scene near a plane: a 2-camera rig, 100 points off the plane by uniform(-0.25, 0.25) m at 4-9 m, 1 px. Most pass
+// as plane inliers (the offset is seen under a small parallax), so the plane is found and keeps the inliers, but
+// confining the points to it misfits them: the misfit test (ScenePlaneRefinementOptions::min_fit_p_value) keeps
+// the unconstrained model; without the test the planar model replaces it, less accurately. (So on seeds 1-6 but
+// 4, where the rotation without the test happens to come out closer.)
+TEST(RefineOnScenePlane, MisfitTestKeepsTheUnconstrainedModelOfAReliefScene) {
+  SyntheticSceneOptions o;
+  o.camera_class = CameraClass::kAxialFinite;
+  o.num_correspondences = 100;
+  o.planar_scene = true;
+  o.random_local_frames = true;
+  o.seed = kReliefSceneSeed;
+  SyntheticCamera camera;
+  {
+    Random r(kReliefSceneSeed);
+    camera = SyntheticCamera::Random(CameraClass::kAxialFinite, &r);
+  }
+  const double h = camera.axis_half_length;
+  camera.camera_class = CameraClass::kNonCentral;  // two central cameras
+  camera.rig_centres = {Eigen::Vector3d(0, 0, -h), Eigen::Vector3d(0, 0, h)};
+  const SyntheticScene scene = MakeSyntheticScene(o, camera);
+  const Eigen::Vector3d normal =
+      (scene.points1[1] - scene.points1[0]).cross(scene.points1[2] - scene.points1[0]).normalized();
+  Random rng(kReliefSceneSeed + 1);
+  std::vector<Ray> rays1, rays2;
+  auto noisy = [&rng](const Eigen::Vector3d& origin, const Eigen::Vector3d& x) {
+    const Eigen::Vector3d d = (x - origin).normalized();
+    const Eigen::Vector3d u = d.unitOrthogonal(), v = d.cross(u);
+    const double g1 = rng.Normal();
+    const double g2 = rng.Normal();
+    return Ray(origin, (d + (g1 * u + g2 * v) / 800.0).normalized());
+  };
+  for (size_t i = 0; i < scene.points1.size(); ++i) {
+    const Eigen::Vector3d x = scene.points1[i] + rng.Uniform(-0.25, 0.25) * normal;
+    rays1.push_back(noisy(scene.rays1[i].origin, x));
+    rays2.push_back(noisy(scene.rays2[i].origin, scene.cam2_from_cam1 * x));
+  }
+  InlierRefinementReport report;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, CameraClass::kAxialFinite,
+                                          scene.cam2_from_cam1, std::vector<char>(rays1.size(), 1), &report)
+                  .ok());
+  InlierRefinementReport with_test = report, without_test = report;
+  ScenePlaneRefinementOptions options;
+  EXPECT_FALSE(RefineOnScenePlane(options, rays1, rays2, CameraClass::kAxialFinite, &with_test, nullptr));
+  EXPECT_EQ(with_test.inlier_mask, report.inlier_mask);
+  options.min_fit_p_value = 0.0;
+  EXPECT_TRUE(RefineOnScenePlane(options, rays1, rays2, CameraClass::kAxialFinite, &without_test, nullptr));
+  EXPECT_GT(RotationAngleBetween(without_test.cam2_from_cam1.rotation, scene.cam2_from_cam1.rotation),
+            RotationAngleBetween(report.cam2_from_cam1.rotation, scene.cam2_from_cam1.rotation));
+  options.min_fit_p_value = 1.0;
+  EXPECT_FALSE(options.IsValid(nullptr));
 }
 
 TEST(EstimateRelativePoseRefined, InvalidInputReturnsAStatus) {

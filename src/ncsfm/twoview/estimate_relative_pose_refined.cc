@@ -5,9 +5,12 @@
 #include <cstdint>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "ncsfm/classify/canonical_frame.h"
 #include "ncsfm/pose/angular_error.h"
 #include "ncsfm/ransac/relative_pose_estimator.h"
+#include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/pose_covariance.h"
 #include "ncsfm/refine/refine_planar_relative_pose.h"
 
@@ -76,6 +79,26 @@ void KeepPlanarRefinement(const std::vector<Ray>& rays1, const std::vector<Ray>&
   r.covariance = planar.covariance;
   r.total_time_s = planar.total_time_s;
   *report = std::move(kept);
+}
+
+// The p-value of the planar model's misfit beyond the unconstrained pose's (RefineOnScenePlane): over the m
+// correspondences of the planar solve, S = (sum r_planar^2 - sum r_free^2) / sigma^2 with sigma^2 = sum r_free^2 /
+// (m - 6), r_free the Sampson residual under the unconstrained pose; P(chi^2(m - 3) > S). 1 if m <= 6.
+double PlanarMisfitPValue(const Rigid3d& unconstrained, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
+                          const std::vector<double>& planar_errors) {
+  const int m = static_cast<int>(rays1.size());
+  if (m <= 6) return 1.0;
+  const Eigen::Quaterniond q(unconstrained.rotation);
+  const Eigen::Vector3d& t = unconstrained.translation;
+  const double pose[kPoseBlockSize] = {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
+  double free_sq = 0.0, planar_sq = 0.0;
+  for (int k = 0; k < m; ++k) {
+    double r = 0.0;
+    if (SampsonAngularError(rays1[k], rays2[k])(pose, &r)) free_sq += r * r;
+    planar_sq += planar_errors[k] * planar_errors[k];
+  }
+  if (!(free_sq > 0.0)) return planar_sq > 0.0 ? 0.0 : 1.0;
+  return ChiSquareSurvival((planar_sq - free_sq) / (free_sq / (m - 6)), m - 3);
 }
 
 // The planar step's options from the pipeline's.
@@ -210,6 +233,10 @@ bool ScenePlaneRefinementOptions::IsValid(std::string* error) const {
     if (error) *error = "max_refinement_rounds must be >= 1";
     return false;
   }
+  if (!(min_fit_p_value >= 0.0 && min_fit_p_value < 1.0)) {
+    if (error) *error = "min_fit_p_value must be in [0, 1)";
+    return false;
+  }
   return true;
 }
 
@@ -233,6 +260,7 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
   ScenePlane plane = fit.plane;
   std::vector<char> mask = fit.inlier_mask;
   PlanarRefineResult planar;
+  std::vector<Ray> solved1, solved2;  // the correspondences of `planar`
   bool have = false;
   int rounds = 0;
   for (int round = 0; round < options.max_refinement_rounds; ++round) {
@@ -248,6 +276,8 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
     pose = r.cam2_from_cam1;
     plane = r.plane;
     planar = std::move(r);
+    solved1 = std::move(in1);
+    solved2 = std::move(in2);
     have = true;
     bool same_set = true;
     for (size_t i = 0; i < mask.size(); ++i) {
@@ -260,6 +290,10 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
   int num_planar_inliers = 0;
   for (char m : mask) num_planar_inliers += m;
   if (!have || num_planar_inliers < options.min_planar_support * current.num_inliers) return false;
+  if (PlanarMisfitPValue(current.cam2_from_cam1, solved1, solved2, planar.angular_errors_rad) <
+      options.min_fit_p_value) {
+    return false;
+  }
   if (plane_out != nullptr) *plane_out = planar.plane;
   KeepPlanarRefinement(rays1, rays2, max_error, std::move(planar), rounds, report);
   return true;

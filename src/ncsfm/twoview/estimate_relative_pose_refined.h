@@ -87,18 +87,29 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // (PlanarAngularError < max_error), the pose is refined with the scene confined to that plane
 // (RefinePlanarRelativePose, refine/refine_planar_relative_pose.h) on the plane's inliers among ALL
 // correspondences, which are re-decided by PlanarAngularError under the result up to max_refinement_rounds
-// times. If a solve succeeded and the final planar inliers number at least min_planar_support times the
-// report's, *report is replaced by the planar model (pose; inliers, num_inliers and angular_errors_rad by
+// times. If a solve succeeded, the final planar inliers number at least min_planar_support times the report's,
+// and the planar model fits its correspondences no worse than noise allows against the unconstrained pose (below),
+// *report is replaced by the planar model (pose; inliers, num_inliers and angular_errors_rad by
 // PlanarAngularError over all correspondences; refinement: the last planar solve on its correspondences, points
 // (X, 1) normalised, covariance with the plane marginalised; rejected empty: no deletion test), *plane receives
 // the plane (view-1 frame; may be null) and true is returned. Otherwise (central classes, which do not observe
-// the scale; no plane; a failed solve; too few planar inliers: a scene only partly on the plane; invalid options
-// or sizes) false and nothing changes.
+// the scale; no plane; a failed solve; too few planar inliers: a scene only partly on the plane; a misfit; invalid
+// options or sizes) false and nothing changes.
+// The misfit test (a likelihood-ratio test of the plane): over the m correspondences of the last planar solve,
+// S = (sum r_planar^2 - sum r_free^2) / sigma^2, sigma^2 = sum r_free^2 / (m - 6), with r_planar the planar
+// refinement's residuals and r_free the Sampson residuals (cost_functions.h) under the report's pose; on a planar
+// scene S ~ chi^2(m - 3) (each point loses a coordinate, the plane takes 3); the planar model is kept if
+// P(chi^2(m - 3) > S) >= min_fit_p_value. Why: points off the plane by less than the inlier threshold pass as
+// plane inliers, and then bias the pose. Measured (2-camera rig, N = 100, 0% outliers, points off the plane by
+// uniform(-delta, delta) at 4-9 m, 60 scenes, median rotation error planar / unconstrained): delta = 0.4 m:
+// 0.157 / 0.133 deg without the test (the planar model kept in 30), 0.133 / 0.133 with it (kept in none);
+// delta = 0.1 m: 0.115 / 0.162 without, 0.125 / 0.162 with (kept in 33); delta = 0: kept in 59 of 60 either way.
 struct ScenePlaneRefinementOptions {
   double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
   double min_plane_support = 0.5;   // in (0, 1]
   double min_planar_support = 0.9;  // in (0, 1]
   int max_refinement_rounds = 3;    // >= 1
+  double min_fit_p_value = 1e-3;    // in [0, 1); 0 disables the misfit test
   uint64_t seed = 0;                // FitScenePlane's samples
   PlanarRefineOptions refine;
 
@@ -133,7 +144,7 @@ PlanarRefineOptions PlanarRefineOptionsFrom(const RefineOptions& refine);
 //
 // Planar scenes (planar_scene = kDetect, the default): after the run is kept, RefineOnScenePlane (above) with
 // max_error = robust.ransac.max_error, this struct's min_plane_support, min_planar_support and
-// max_refinement_rounds, the RANSAC seed and PlanarRefineOptionsFrom(refine). If it replaces the refinement,
+// max_refinement_rounds, the RANSAC seed, PlanarRefineOptionsFrom(refine) and the default min_fit_p_value. If it replaces the refinement,
 // `planar` is set in the report and `scene_plane` is the plane. Why: a pose whose rays meet off the
 // plane also satisfies the generalised epipolar constraint; near a plane seen by a 2-camera rig such poses 0.7-1.5
 // deg from the truth took up 1-5 outliers and scored better than the truth (robust matrix, planar_stereo, 50%
