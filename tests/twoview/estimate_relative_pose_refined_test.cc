@@ -44,11 +44,24 @@ RobustCase MatrixTrial(RobustFamily family, int n, double outlier_ratio, int tri
   return c;
 }
 
-// EstimateRelativePoseRefined with default options and the trial's seed; false if it failed.
-bool RefineMatrixTrial(const RobustCase& c, uint64_t seed, RefinedRelativePoseReport* report) {
+// EstimateRelativePoseRefined with default options (but the planar step's mode) and the trial's seed; false if
+// it failed.
+bool RefineMatrixTrial(const RobustCase& c, uint64_t seed, RefinedRelativePoseReport* report,
+                       PlanarSceneMode planar_scene = PlanarSceneMode::kDetect) {
   RefinedRelativePoseOptions options;
   options.robust.ransac.random_seed = seed;
+  options.planar_scene = planar_scene;
   return EstimateRelativePoseRefined(options, c.rays1, c.rays2, report).ok();
+}
+
+// The rotation error (deg) of a report's pose, and the outliers among its inliers, against the trial's truth.
+double RotationErrorDeg(const RefinedRelativePoseReport& r, const RobustCase& c) {
+  return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
+}
+int FalseInliers(const RefinedRelativePoseReport& r, const RobustCase& c) {
+  int n = 0;
+  for (size_t i = 0; i < c.is_outlier.size(); ++i) n += r.refinement.inlier_mask[i] && c.is_outlier[i];
+  return n;
 }
 
 // dt^T Sigma_t^-1 dt of the refined translation against the truth.
@@ -170,21 +183,13 @@ TEST(EstimateRelativePoseRefined, SecondRansacRunEscapesAWrongConsensus) {
   RefinedRelativePoseReport first, best;
   ASSERT_TRUE(EstimateRelativePoseRefined(one, c.rays1, c.rays2, &first).ok());
   ASSERT_TRUE(EstimateRelativePoseRefined(two, c.rays1, c.rays2, &best).ok());
-  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
-    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
-  };
-  auto false_inliers = [&c](const RefinedRelativePoseReport& r) {
-    int n = 0;
-    for (size_t i = 0; i < c.is_outlier.size(); ++i) n += r.refinement.inlier_mask[i] && c.is_outlier[i];
-    return n;
-  };
   EXPECT_EQ(first.ransac_run, 0);
-  EXPECT_GT(rotation_error_deg(first), 1.0);
-  EXPECT_GE(false_inliers(first), 2);
+  EXPECT_GT(RotationErrorDeg(first, c), 1.0);
+  EXPECT_GE(FalseInliers(first, c), 2);
   EXPECT_EQ(best.ransac_run, 1);
   EXPECT_LT(best.msac_score, first.msac_score);
-  EXPECT_LT(rotation_error_deg(best), 0.5);
-  EXPECT_LE(false_inliers(best), 1);
+  EXPECT_LT(RotationErrorDeg(best, c), 0.5);
+  EXPECT_LE(FalseInliers(best, c), 1);
 }
 
 // The same family, trial 28: with local optimisation of new bests only, RANSAC settles on a neighbouring
@@ -203,11 +208,8 @@ TEST(EstimateRelativePoseRefined, LocalOptimisationOfChallengersFindsTheTruthsCo
   RefinedRelativePoseReport a, b;
   ASSERT_TRUE(EstimateRelativePoseRefined(with, c.rays1, c.rays2, &a).ok());
   ASSERT_TRUE(EstimateRelativePoseRefined(without, c.rays1, c.rays2, &b).ok());
-  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
-    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
-  };
-  EXPECT_GT(rotation_error_deg(b), 1.0);
-  EXPECT_LT(rotation_error_deg(a), 0.5);
+  EXPECT_GT(RotationErrorDeg(b, c), 1.0);
+  EXPECT_LT(RotationErrorDeg(a, c), 0.5);
   EXPECT_LT(a.msac_score, b.msac_score);
 }
 
@@ -303,26 +305,15 @@ TEST(EstimateRelativePoseRefined, PlanarSceneRefinementLeavesAPoseWhoseRaysMeetO
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 48, &seed);
   ASSERT_FALSE(c.rays1.empty());
-  RefinedRelativePoseOptions off;
-  off.planar_scene = PlanarSceneMode::kOff;
-  off.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport unconstrained, planar;
-  ASSERT_TRUE(EstimateRelativePoseRefined(off, c.rays1, c.rays2, &unconstrained).ok());
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &unconstrained, PlanarSceneMode::kOff));
   ASSERT_TRUE(RefineMatrixTrial(c, seed, &planar));
-  auto rotation_error_deg = [&c](const RefinedRelativePoseReport& r) {
-    return RotationAngleBetween(r.refinement.cam2_from_cam1.rotation, c.cam2_from_cam1.rotation) * 180.0 / M_PI;
-  };
-  auto false_inliers = [&c](const RefinedRelativePoseReport& r) {
-    int n = 0;
-    for (size_t i = 0; i < c.is_outlier.size(); ++i) n += r.refinement.inlier_mask[i] && c.is_outlier[i];
-    return n;
-  };
   EXPECT_FALSE(unconstrained.planar);
-  EXPECT_GT(rotation_error_deg(unconstrained), 0.7);
-  EXPECT_GE(false_inliers(unconstrained), 2);
+  EXPECT_GT(RotationErrorDeg(unconstrained, c), 0.7);
+  EXPECT_GE(FalseInliers(unconstrained, c), 2);
   ASSERT_TRUE(planar.planar);
-  EXPECT_LT(rotation_error_deg(planar), 0.3);
-  EXPECT_EQ(false_inliers(planar), 0);
+  EXPECT_LT(RotationErrorDeg(planar, c), 0.3);
+  EXPECT_EQ(FalseInliers(planar, c), 0);
   EXPECT_TRUE(planar.refinement.refined);
   EXPECT_TRUE(planar.refinement.refine_status.ok());
   // The plane is the scene's: the true points in view 1's frame lie on it within 1% of its distance (7.5 m; the
@@ -348,8 +339,7 @@ TEST(EstimateRelativePoseRefined, PlanarSceneRefinementLeavesAPoseWhoseRaysMeetO
   const RobustCase ok = MatrixTrial(RobustFamily::kPlanarStereo, 100, 0.5, 0, &seed);
   ASSERT_TRUE(RefineMatrixTrial(ok, seed, &planar));
   EXPECT_TRUE(planar.planar);
-  EXPECT_LT(RotationAngleBetween(planar.refinement.cam2_from_cam1.rotation, ok.cam2_from_cam1.rotation) * 180.0 / M_PI,
-            0.3);
+  EXPECT_LT(RotationErrorDeg(planar, ok), 0.3);
 }
 
 // A scene in depth (rig, robust matrix trial 0): no plane explains half the inliers, the planar step does not
@@ -358,18 +348,15 @@ TEST(EstimateRelativePoseRefined, NonPlanarSceneSkipsThePlanarStep) {
   uint64_t seed = 0;
   const RobustCase c = MatrixTrial(RobustFamily::kRig, 100, 0.5, 0, &seed);
   ASSERT_FALSE(c.rays1.empty());
-  RefinedRelativePoseOptions off;
-  off.planar_scene = PlanarSceneMode::kOff;
-  off.robust.ransac.random_seed = seed;
   RefinedRelativePoseReport with, without;
   ASSERT_TRUE(RefineMatrixTrial(c, seed, &with));
-  ASSERT_TRUE(EstimateRelativePoseRefined(off, c.rays1, c.rays2, &without).ok());
+  ASSERT_TRUE(RefineMatrixTrial(c, seed, &without, PlanarSceneMode::kOff));
   EXPECT_FALSE(with.planar);
   EXPECT_TRUE(with.refinement.cam2_from_cam1.rotation.isApprox(without.refinement.cam2_from_cam1.rotation, 0.0));
   EXPECT_EQ(with.refinement.inlier_mask, without.refinement.inlier_mask);
   ScenePlaneFit fit;
   ASSERT_TRUE(FitScenePlane(with.refinement.cam2_from_cam1, c.rays1, c.rays2, with.refinement.inlier_mask,
-                            off.robust.ransac.max_error, seed, &fit));
+                            RobustRelativePoseOptions::kDefaultMaxAngularErrorRad, seed, &fit));
   EXPECT_LT(fit.num_supporting, 0.5 * with.refinement.num_inliers);
 }
 

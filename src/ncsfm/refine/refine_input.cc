@@ -34,5 +34,18 @@ Status ValidateInitialPose(const Rigid3d& initial) {
   return Status::Ok();
 }
 
+Status ValidateRefineData(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, const Rigid3d& initial) {
+  if (rays1.size() != rays2.size()) {
+    return Status(StatusCode::kInvalidArgument, "rays1 and rays2 have different sizes (" +
+                                                    std::to_string(rays1.size()) + " vs " +
+                                                    std::to_string(rays2.size()) + ")");
+  }
+  Status status = ValidateRefineRays(rays1, "ray of view 1");
+  if (!status.ok()) return status;
+  status = ValidateRefineRays(rays2, "ray of view 2");
+  if (!status.ok()) return status;
+  return ValidateInitialPose(initial);
+}
+
 }  // namespace internal
 }  // namespace ncsfm

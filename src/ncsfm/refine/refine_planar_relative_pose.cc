@@ -66,16 +66,7 @@ Status RefinePlanarRelativePose(const PlanarRefineOptions& options, const std::v
   const Clock::time_point start = Clock::now();
   std::string error;
   if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "PlanarRefineOptions: " + error);
-  if (rays1.size() != rays2.size()) {
-    return Status(StatusCode::kInvalidArgument, "rays1 and rays2 have different sizes (" +
-                                                    std::to_string(rays1.size()) + " vs " +
-                                                    std::to_string(rays2.size()) + ")");
-  }
-  Status status = internal::ValidateRefineRays(rays1, "ray of view 1");
-  if (!status.ok()) return status;
-  status = internal::ValidateRefineRays(rays2, "ray of view 2");
-  if (!status.ok()) return status;
-  status = internal::ValidateInitialPose(initial_cam2_from_cam1);
+  const Status status = internal::ValidateRefineData(rays1, rays2, initial_cam2_from_cam1);
   if (!status.ok()) return status;
   if (!initial_plane.IsValid()) {
     return Status(StatusCode::kInvalidArgument, "the initial plane is not finite or its normal is not of unit length");
@@ -126,13 +117,7 @@ Status RefinePlanarRelativePose(const PlanarRefineOptions& options, const std::v
         PlanarGoldStandardAngularError::Create(rays1[i], rays2[i], c0, u0, v0, n0), nullptr, pose, plane,
         points[i].data()));
   }
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options.max_num_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.num_threads = options.num_threads;
-  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Options solver_options = internal::BasicSolverOptions(options);
   solver_options.linear_solver_type = DefaultGoldStandardLinearSolver();
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (Eigen::Vector2d& p : points) ordering->AddElementToGroup(p.data(), 0);

@@ -174,16 +174,7 @@ Status ValidateInput(const RefineOptions& options, const std::vector<Ray>& rays1
                      CameraClass camera_class, const Rigid3d& initial) {
   std::string error;
   if (!options.IsValid(&error)) return Status(StatusCode::kInvalidArgument, "RefineOptions: " + error);
-  if (rays1.size() != rays2.size()) {
-    return Status(StatusCode::kInvalidArgument, "rays1 and rays2 have different sizes (" +
-                                                    std::to_string(rays1.size()) + " vs " +
-                                                    std::to_string(rays2.size()) + ")");
-  }
-  Status status = internal::ValidateRefineRays(rays1, "ray of view 1");
-  if (!status.ok()) return status;
-  status = internal::ValidateRefineRays(rays2, "ray of view 2");
-  if (!status.ok()) return status;
-  status = internal::ValidateInitialPose(initial);
+  const Status status = internal::ValidateRefineData(rays1, rays2, initial);
   if (!status.ok()) return status;
   const int k = PoseTangentSize(camera_class);
   if (static_cast<int>(rays1.size()) < k) {
@@ -278,13 +269,7 @@ class CoincidentPlanesStop : public ceres::IterationCallback {
 
 ceres::Solver::Options SolverOptions(const RefineOptions& options, bool gold, double* pose,
                                      const std::vector<double*>& points) {
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options.max_num_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.num_threads = options.num_threads;
-  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Options solver_options = internal::BasicSolverOptions(options);
   if (!gold) {
     solver_options.linear_solver_type = ceres::DENSE_QR;
     return solver_options;

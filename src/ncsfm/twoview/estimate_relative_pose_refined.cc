@@ -81,6 +81,21 @@ void KeepPlanarRefinement(const std::vector<Ray>& rays1, const std::vector<Ray>&
   *report = std::move(kept);
 }
 
+// The checks of IsValid shared by the options of this file: `refine` valid, max_error positive and finite.
+template <typename Options>
+bool RefineOptionsAndThresholdValid(const Options& refine, double max_error, std::string* error) {
+  std::string e;
+  if (!refine.IsValid(&e)) {
+    if (error) *error = "refine: " + e;
+    return false;
+  }
+  if (!(max_error > 0.0) || !std::isfinite(max_error)) {
+    if (error) *error = "max_error must be positive and finite";
+    return false;
+  }
+  return true;
+}
+
 // The p-value of the planar model's misfit beyond the unconstrained pose's (RefineOnScenePlane): over the m
 // correspondences of the planar solve, S = (sum r_planar^2 - sum r_free^2) / sigma^2 with sigma^2 = sum r_free^2 /
 // (m - 6), r_free the Sampson residual under the unconstrained pose; P(chi^2(m - 3) > S). 1 if m <= 6.
@@ -129,15 +144,7 @@ PlanarRefineOptions PlanarRefineOptionsFrom(const RefineOptions& refine) {
 }
 
 bool InlierRefinementOptions::IsValid(std::string* error) const {
-  std::string e;
-  if (!refine.IsValid(&e)) {
-    if (error) *error = "refine: " + e;
-    return false;
-  }
-  if (!(max_error > 0.0) || !std::isfinite(max_error)) {
-    if (error) *error = "max_error must be positive and finite";
-    return false;
-  }
+  if (!RefineOptionsAndThresholdValid(refine, max_error, error)) return false;
   if (max_refinement_rounds < 1) {
     if (error) *error = "max_refinement_rounds must be >= 1";
     return false;
@@ -212,15 +219,7 @@ Status RefineRelativePoseOnInliers(const InlierRefinementOptions& options, const
 }
 
 bool ScenePlaneRefinementOptions::IsValid(std::string* error) const {
-  std::string e;
-  if (!refine.IsValid(&e)) {
-    if (error) *error = "refine: " + e;
-    return false;
-  }
-  if (!(max_error > 0.0) || !std::isfinite(max_error)) {
-    if (error) *error = "max_error must be positive and finite";
-    return false;
-  }
+  if (!RefineOptionsAndThresholdValid(refine, max_error, error)) return false;
   if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
     if (error) *error = "min_plane_support must be in (0, 1]";
     return false;
