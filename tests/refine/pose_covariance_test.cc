@@ -251,6 +251,26 @@ TEST(ChiSquareSurvival, MatchesTabulatedQuantiles) {
   EXPECT_LT(ChiSquareSurvival(1e4, 2), 1e-300);
 }
 
+TEST(FSurvival, MatchesClosedFormsAndTables) {
+  // d1 = 2: P(F > f) = (1 + 2 f / d2)^(-d2 / 2).
+  for (int d2 : {1, 2, 7, 44}) {
+    for (double f : {0.1, 1.0, 3.0, 20.0}) {
+      EXPECT_NEAR(FSurvival(f, 2, d2), std::pow(1.0 + 2.0 * f / d2, -0.5 * d2), 1e-12) << d2 << " " << f;
+    }
+  }
+  // Tabulated upper quantiles: 5% of F(1, 1), F(2, 10), F(10, 10); 1% of F(5, 10), F(20, 30).
+  EXPECT_NEAR(FSurvival(161.4476, 1, 1), 0.05, 1e-6);
+  EXPECT_NEAR(FSurvival(4.1028, 2, 10), 0.05, 1e-5);
+  EXPECT_NEAR(FSurvival(2.9782, 10, 10), 0.05, 1e-5);
+  EXPECT_NEAR(FSurvival(5.6363, 5, 10), 0.01, 1e-5);
+  EXPECT_NEAR(FSurvival(2.5487, 20, 30), 0.01, 1e-5);
+  // d1 F(d1, d2) -> chi^2(d1) as d2 grows.
+  EXPECT_NEAR(FSurvival(16.266236 / 3.0, 3, 10000000), 0.001, 1e-6);
+  EXPECT_EQ(FSurvival(0.0, 3, 5), 1.0);
+  EXPECT_EQ(FSurvival(-1.0, 3, 5), 1.0);
+  EXPECT_LT(FSurvival(1e6, 47, 44), 1e-100);
+}
+
 TEST(PoseCovarianceFromInformation, InvertsOnlyTheObservableDirections) {
   Random rng(2);
   Eigen::Matrix<double, 6, 6> a;

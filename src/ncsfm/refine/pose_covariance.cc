@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <unsupported/Eigen/SpecialFunctions>
 
 #include "ncsfm/util/dense_decompositions.h"
 
@@ -191,6 +192,12 @@ double ChiSquareSurvival(double x, int dof) {
     q += std::exp(0.5 * k * std::log(half) - half - std::lgamma(0.5 * k + 1.0));
   }
   return std::min(q, 1.0);
+}
+
+double FSurvival(double f, int d1, int d2) {
+  if (!(f > 0.0)) return 1.0;
+  const double a = 0.5 * d2, b = 0.5 * d1;
+  return std::clamp(Eigen::numext::betainc(a, b, d2 / (d2 + d1 * f)), 0.0, 1.0);
 }
 
 Eigen::MatrixXd UnobservablePoseDirections(CameraClass camera_class, const Rigid3d& cam2_from_cam1,

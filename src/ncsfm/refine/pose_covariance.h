@@ -83,6 +83,9 @@ bool ComputeCorrespondenceInfluences(const ceres::CRSMatrix& jacobian, const std
 // P(chi^2(dof) > x), the upper tail of the chi-square distribution with dof >= 1 degrees of freedom (closed form
 // for integer dof); 1 for x <= 0.
 double ChiSquareSurvival(double x, int dof);
+// P(F(d1, d2) > f), the upper tail of Fisher's F distribution with d1, d2 >= 1 degrees of freedom (Eigen's
+// regularized incomplete beta: I_{d2 / (d2 + d1 f)}(d2 / 2, d1 / 2)); 1 for f <= 0.
+double FSurvival(double f, int d1, int d2);
 
 // The pose motions two views of the class cannot observe (MATH.md §5), as orthonormal columns in the pose
 // coordinates above, at the pose cam2_from_cam1 (frames as the rays are given):

@@ -97,8 +97,8 @@ bool RefineOptionsAndThresholdValid(const Options& refine, double max_error, std
 }
 
 // The p-value of the planar model's misfit beyond the unconstrained pose's (RefineOnScenePlane): over the m
-// correspondences of the planar solve, S = (sum r_planar^2 - sum r_free^2) / sigma^2 with sigma^2 = sum r_free^2 /
-// (m - 6), r_free the Sampson residual under the unconstrained pose; P(chi^2(m - 3) > S). 1 if m <= 6.
+// correspondences of the planar solve, F = [(sum r_planar^2 - sum r_free^2) / (m - 3)] / [sum r_free^2 / (m - 6)],
+// r_free the Sampson residual under the unconstrained pose; P(F(m - 3, m - 6) > F). 1 if m <= 6.
 double PlanarMisfitPValue(const Rigid3d& unconstrained, const std::vector<Ray>& rays1, const std::vector<Ray>& rays2,
                           const std::vector<double>& planar_errors) {
   const int m = static_cast<int>(rays1.size());
@@ -113,7 +113,7 @@ double PlanarMisfitPValue(const Rigid3d& unconstrained, const std::vector<Ray>& 
     planar_sq += planar_errors[k] * planar_errors[k];
   }
   if (!(free_sq > 0.0)) return planar_sq > 0.0 ? 0.0 : 1.0;
-  return ChiSquareSurvival((planar_sq - free_sq) / (free_sq / (m - 6)), m - 3);
+  return FSurvival(((planar_sq - free_sq) / (m - 3)) / (free_sq / (m - 6)), m - 3, m - 6);
 }
 
 // The planar step's options from the pipeline's.

@@ -95,15 +95,18 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // the plane (view-1 frame; may be null) and true is returned. Otherwise (central classes, which do not observe
 // the scale; no plane; a failed solve; too few planar inliers: a scene only partly on the plane; a misfit; invalid
 // options or sizes) false and nothing changes.
-// The misfit test (a likelihood-ratio test of the plane): over the m correspondences of the last planar solve,
-// S = (sum r_planar^2 - sum r_free^2) / sigma^2, sigma^2 = sum r_free^2 / (m - 6), with r_planar the planar
+// The misfit test (the F test of the nested least-squares models): over the m correspondences of the last planar
+// solve, F = [(sum r_planar^2 - sum r_free^2) / (m - 3)] / [sum r_free^2 / (m - 6)], with r_planar the planar
 // refinement's residuals and r_free the Sampson residuals (cost_functions.h) under the report's pose; on a planar
-// scene S ~ chi^2(m - 3) (each point loses a coordinate, the plane takes 3); the planar model is kept if
-// P(chi^2(m - 3) > S) >= min_fit_p_value. Why: points off the plane by less than the inlier threshold pass as
+// scene F ~ F(m - 3, m - 6) (each point loses a coordinate, the plane takes 3; the noise level is estimated from
+// r_free); the planar model is kept if P(F(m - 3, m - 6) > F) >= min_fit_p_value (FSurvival, pose_covariance.h).
+// A chi-square test with the noise level taken as known rejected 5 of 400 planar robust-matrix trials at 1e-3
+// (and a bench trial where the planar model was 0.20 deg off against 0.74 for the unconstrained one). Why: points off the plane by less than the inlier threshold pass as
 // plane inliers, and then bias the pose. Measured (2-camera rig, N = 100, 0% outliers, points off the plane by
-// uniform(-delta, delta) at 4-9 m, 60 scenes, median rotation error planar / unconstrained): delta = 0.4 m:
-// 0.157 / 0.133 deg without the test (the planar model kept in 30), 0.133 / 0.133 with it (kept in none);
-// delta = 0.1 m: 0.115 / 0.162 without, 0.125 / 0.162 with (kept in 33); delta = 0: kept in 59 of 60 either way.
+// uniform(-delta, delta) at 4-9 m, 60 scenes, median rotation error of the pipeline's result with / without the
+// planar step): delta = 0.4 m: 0.157 / 0.133 deg without the test (the planar model kept in 30), 0.133 / 0.133
+// with it (kept in none); delta = 0.2 m: 0.145 / 0.147 (kept in 11); delta = 0.1 m: 0.115 / 0.162 with or
+// without the test (kept in 48 with it); delta = 0: kept in 59 of 60 either way.
 struct ScenePlaneRefinementOptions {
   double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
   double min_plane_support = 0.5;   // in (0, 1]
