@@ -283,6 +283,87 @@ TEST_P(CostFunctionsOnScenes, AnalyticGoldStandardHalvesMatchAutoDiff) {
   EXPECT_GE(evaluated, 95);  // of 100: only exactly antipodal directions are not evaluable
 }
 
+// The analytic planar halves (PlanarGoldStandardView1/2AngularError) against automatic differentiation of
+// PlanarGoldStandardAngularError, ambient coordinates: at the truth (plane parameters 0, the true points' plane
+// coordinates), at perturbed poses, planes and points, with a non-unit quaternion.
+TEST_P(CostFunctionsOnScenes, AnalyticPlanarHalvesMatchAutoDiff) {
+  constexpr double kAgreementTol = 1e-11;  // relative to max(1, |J|_max)
+  SyntheticSceneOptions options;
+  options.camera_class = GetParam();
+  options.num_correspondences = 20;
+  options.planar_scene = true;
+  options.random_local_frames = true;
+  options.seed = 17;
+  const SyntheticScene scene = MakeSyntheticScene(options);
+  // The reference plane through three of the (coplanar) points.
+  PlaneReference ref;
+  ref.n0 = (scene.points1[1] - scene.points1[0]).cross(scene.points1[2] - scene.points1[0]).normalized();
+  ref.c0 = scene.points1[0];
+  ref.u0 = ref.n0.unitOrthogonal();
+  ref.v0 = ref.n0.cross(ref.u0);
+  Random rng(9);
+  auto relative_difference = [](const auto& a, const auto& b) {
+    return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+  };
+  int evaluated = 0;
+  for (size_t i = 0; i < scene.rays1.size(); ++i) {
+    for (int variant = 0; variant < 4; ++variant) {
+      const Rigid3d pose_value = variant == 0 ? scene.cam2_from_cam1
+                                              : testing_refine::PerturbPose(scene.cam2_from_cam1, 0.1, 0.2, &rng);
+      std::vector<double> pose = PoseBlock(pose_value);
+      if (variant == 3) {
+        for (int j = 0; j < 4; ++j) pose[j] *= 1.3;
+      }
+      const Eigen::Vector3d d = scene.points1[i] - ref.c0;
+      double plane[3] = {0.0, 0.0, 0.0};
+      double ab[2] = {ref.u0.dot(d), ref.v0.dot(d)};
+      if (variant > 0) {
+        for (double& p : plane) p += rng.Normal(0.0, 0.05);
+        for (double& c : ab) c += rng.Normal(0.0, 0.3);
+      }
+      std::unique_ptr<ceres::CostFunction> autodiff(
+          PlanarGoldStandardAngularError::Create(scene.rays1[i], scene.rays2[i], ref.c0, ref.u0, ref.v0, ref.n0));
+      const PlanarGoldStandardView1AngularError view1(scene.rays1[i], ref);
+      const PlanarGoldStandardView2AngularError view2(scene.rays2[i], ref);
+      const double* params[3] = {pose.data(), plane, ab};
+      Eigen::Matrix<double, 4, kPoseBlockSize, Eigen::RowMajor> jp_ref;
+      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> jq_ref;
+      Eigen::Matrix<double, 4, 2, Eigen::RowMajor> jab_ref;
+      double* jac_ref[3] = {jp_ref.data(), jq_ref.data(), jab_ref.data()};
+      Eigen::Vector4d r_ref;
+      const bool ok_ref = autodiff->Evaluate(params, r_ref.data(), jac_ref);
+      Eigen::Matrix<double, 2, 3, Eigen::RowMajor> jq1, jq2;
+      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> jab1, jab2;
+      Eigen::Matrix<double, 2, kPoseBlockSize, Eigen::RowMajor> jp2;
+      double* jac1[2] = {jq1.data(), jab1.data()};
+      double* jac2[3] = {jp2.data(), jq2.data(), jab2.data()};
+      const double* params1[2] = {plane, ab};
+      Eigen::Vector4d r;
+      const bool ok1 = view1.Evaluate(params1, r.data(), jac1);
+      const bool ok2 = view2.Evaluate(params, r.data() + 2, jac2);
+      ASSERT_EQ(ok1 && ok2, ok_ref) << "correspondence " << i << " variant " << variant;
+      if (!ok_ref) continue;
+      ++evaluated;
+      EXPECT_LT((r - r_ref).cwiseAbs().maxCoeff(), 1e-14) << "correspondence " << i << " variant " << variant;
+      if (variant == 0) {
+        EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9);  // noiseless, at the truth
+      }
+      EXPECT_LT(relative_difference(jq1, jq_ref.topRows<2>()), kAgreementTol) << i << " " << variant;
+      EXPECT_LT(relative_difference(jab1, jab_ref.topRows<2>()), kAgreementTol) << i << " " << variant;
+      EXPECT_LT(relative_difference(jp2, jp_ref.bottomRows<2>()), kAgreementTol) << i << " " << variant;
+      EXPECT_LT(relative_difference(jq2, jq_ref.bottomRows<2>()), kAgreementTol) << i << " " << variant;
+      EXPECT_LT(relative_difference(jab2, jab_ref.bottomRows<2>()), kAgreementTol) << i << " " << variant;
+      EXPECT_EQ(jp_ref.topRows<2>().cwiseAbs().maxCoeff(), 0.0);  // view 1 does not see the pose
+      // One Jacobian at a time.
+      double* only_ab[3] = {nullptr, nullptr, jab2.data()};
+      jab2.setConstant(7.0);
+      ASSERT_TRUE(view2.Evaluate(params, r.data() + 2, only_ab));
+      EXPECT_LT(relative_difference(jab2, jab_ref.bottomRows<2>()), kAgreementTol);
+    }
+  }
+  EXPECT_GE(evaluated, 76);  // of 80
+}
+
 INSTANTIATE_TEST_SUITE_P(AllClasses, CostFunctionsOnScenes, ::testing::ValuesIn(kAllCameraClasses),
                          [](const ::testing::TestParamInfo<CameraClass>& info) {
                            std::string name = CameraClassName(info.param);

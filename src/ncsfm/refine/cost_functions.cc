@@ -60,7 +60,87 @@ bool AngleVectorWithJacobian(const internal::ObservedRay& ray, const Eigen::Vect
   return true;
 }
 
+// R(q) x as RotateByPoseQuaternion (R x = x + qw uv + qv x uv, uv = 2 qv x x) and its derivatives:
+//   d(R x)/d qv = 2 (qv.x) I + 2 qv x^T - 4 x qv^T - 2 qw [x]x,  d(R x)/d qw = uv,
+//   d(R x)/dx = (1 - 2 |qv|^2) I + 2 qv qv^T + 2 qw [qv]x (the rotation matrix of q when |q| = 1).
+struct RotatedPoint {
+  Eigen::Vector3d rx, uv;
+  Eigen::Matrix3d d_qv, d_x;
+};
+RotatedPoint Rotate(const double* pose, const Eigen::Vector3d& x, bool want_pose, bool want_point) {
+  const Eigen::Map<const Eigen::Vector3d> qv(pose);
+  const double qw = pose[3];
+  RotatedPoint out;
+  out.uv = 2.0 * qv.cross(x);
+  out.rx = x + qw * out.uv + qv.cross(out.uv);
+  if (want_pose) {
+    out.d_qv = (2.0 * qv.dot(x)) * Eigen::Matrix3d::Identity() + 2.0 * qv * x.transpose() - 4.0 * x * qv.transpose() -
+               (2.0 * qw) * Skew(x);
+  }
+  if (want_point) {
+    out.d_x = (1.0 - 2.0 * qv.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * qv * qv.transpose() +
+              (2.0 * qw) * Skew(qv);
+  }
+  return out;
+}
+
+// The point X(a, b) of the plane parameters p = (alpha, beta, gamma) (PlanarGoldStandardAngularError) and its
+// Jacobians: dX/dp = [a n0, b n0, n0], dX/d(a, b) = [u0 + alpha n0, v0 + beta n0].
+Eigen::Vector3d PlanePoint(const PlaneReference& r, const double* p, const double* ab, Eigen::Matrix3d* d_plane,
+                           Eigen::Matrix<double, 3, 2>* d_ab) {
+  if (d_plane != nullptr) *d_plane << ab[0] * r.n0, ab[1] * r.n0, r.n0;
+  if (d_ab != nullptr) *d_ab << r.u0 + p[0] * r.n0, r.v0 + p[1] * r.n0;
+  return r.c0 + ab[0] * r.u0 + ab[1] * r.v0 + (p[0] * ab[0] + p[1] * ab[1] + p[2]) * r.n0;
+}
+
 }  // namespace
+
+bool PlanarGoldStandardView1AngularError::Evaluate(double const* const* parameters, double* residuals,
+                                                   double** jacobians) const {
+  const bool want_plane = jacobians != nullptr && jacobians[0] != nullptr;
+  const bool want_ab = jacobians != nullptr && jacobians[1] != nullptr;
+  Eigen::Matrix3d d_plane;
+  Eigen::Matrix<double, 3, 2> d_ab;
+  const Eigen::Vector3d x = PlanePoint(plane_, parameters[0], parameters[1], want_plane ? &d_plane : nullptr,
+                                       want_ab ? &d_ab : nullptr);
+  Matrix23 j1;
+  if (!AngleVectorWithJacobian(ray1_, x - ray1_.origin, residuals, (want_plane || want_ab) ? &j1 : nullptr)) {
+    return false;
+  }
+  if (want_plane) Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>{jacobians[0]} = j1 * d_plane;
+  if (want_ab) Eigen::Map<Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>{jacobians[1]} = j1 * d_ab;
+  return true;
+}
+
+bool PlanarGoldStandardView2AngularError::Evaluate(double const* const* parameters, double* residuals,
+                                                   double** jacobians) const {
+  // p2 = R(q) X + t - o2.
+  const double* pose = parameters[0];
+  const bool want_pose = jacobians != nullptr && jacobians[0] != nullptr;
+  const bool want_plane = jacobians != nullptr && jacobians[1] != nullptr;
+  const bool want_ab = jacobians != nullptr && jacobians[2] != nullptr;
+  Eigen::Matrix3d d_plane;
+  Eigen::Matrix<double, 3, 2> d_ab;
+  const Eigen::Vector3d x = PlanePoint(plane_, parameters[1], parameters[2], want_plane ? &d_plane : nullptr,
+                                       want_ab ? &d_ab : nullptr);
+  const RotatedPoint rot = Rotate(pose, x, want_pose, want_plane || want_ab);
+  const Eigen::Map<const Eigen::Vector3d> t(pose + 4);
+  Matrix23 j2;
+  const bool any = want_pose || want_plane || want_ab;
+  if (!AngleVectorWithJacobian(ray2_, rot.rx + t - ray2_.origin, residuals, any ? &j2 : nullptr)) return false;
+  if (want_pose) {
+    Eigen::Map<Eigen::Matrix<double, 2, kPoseBlockSize, Eigen::RowMajor>> jp(jacobians[0]);
+    jp.leftCols<3>() = j2 * rot.d_qv;
+    jp.col(3) = j2 * rot.uv;
+    jp.rightCols<3>() = j2;
+  }
+  if (want_plane || want_ab) {
+    const Matrix23 j2x = j2 * rot.d_x;
+    if (want_plane) Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>{jacobians[1]} = j2x * d_plane;
+    if (want_ab) Eigen::Map<Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>{jacobians[2]} = j2x * d_ab;
+  }
+  return true;
+}
 
 bool GoldStandardView1AngularError::Evaluate(double const* const* parameters, double* residuals,
                                              double** jacobians) const {
@@ -88,29 +168,23 @@ bool GoldStandardView2AngularError::Evaluate(double const* const* parameters, do
   const bool want_point = jacobians != nullptr && jacobians[1] != nullptr;
   const Eigen::Map<const Eigen::Vector3d> x(h);
   const double w = h[3] * inv_scale_;
-  const Eigen::Map<const Eigen::Vector3d> qv(pose);
-  const double qw = pose[3];
   const Eigen::Map<const Eigen::Vector3d> t(pose + 4);
-  const Eigen::Vector3d uv = 2.0 * qv.cross(x);
-  const Eigen::Vector3d rx = x + qw * uv + qv.cross(uv);
+  const RotatedPoint rot = Rotate(pose, x, want_pose, want_point);
   const Eigen::Vector3d t_minus_o2 = t - ray2_.origin;
   Matrix23 j2;
-  if (!AngleVectorWithJacobian(ray2_, rx + w * t_minus_o2, residuals, (want_pose || want_point) ? &j2 : nullptr)) {
+  if (!AngleVectorWithJacobian(ray2_, rot.rx + w * t_minus_o2, residuals, (want_pose || want_point) ? &j2 : nullptr)) {
     return false;
   }
   if (want_pose) {
-    // d(R x)/d qv = -2 qw [x]x + 2 ((qv.x) I + qv x^T - 2 x qv^T);  d(R x)/d qw = 2 qv x x;  d p2 / dt = w I.
-    const Eigen::Matrix3d d_qv = (2.0 * qv.dot(x)) * Eigen::Matrix3d::Identity() + 2.0 * qv * x.transpose() -
-                                 4.0 * x * qv.transpose() - (2.0 * qw) * Skew(x);
+    // d p2 / dt = w I.
     Eigen::Map<Eigen::Matrix<double, 2, kPoseBlockSize, Eigen::RowMajor>> jp(jacobians[0]);
-    jp.leftCols<3>() = j2 * d_qv;
-    jp.col(3) = j2 * uv;
+    jp.leftCols<3>() = j2 * rot.d_qv;
+    jp.col(3) = j2 * rot.uv;
     jp.rightCols<3>() = w * j2;
   }
   if (want_point) {
-    // d(R x)/dx = I + 2 qw [qv]x + 2 (qv qv^T - |qv|^2 I) (the rotation matrix of q when |q| = 1); d p2 / dw = t - o2.
-    const Eigen::Matrix3d d_x = (1.0 - 2.0 * qv.squaredNorm()) * Eigen::Matrix3d::Identity() +
-                                2.0 * qv * qv.transpose() + (2.0 * qw) * Skew(qv);
+    // d p2 / dw = t - o2.
+    const Eigen::Matrix3d& d_x = rot.d_x;
     Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> jh(jacobians[1]);
     jh.leftCols<3>() = j2 * d_x;
     jh.col(3) = inv_scale_ * (j2 * t_minus_o2);

@@ -177,6 +177,7 @@ class PlanarGoldStandardAngularError {
   }
 
   // AutoDiffCostFunction<PlanarGoldStandardAngularError, 4, kPoseBlockSize, 3, 2>. The caller owns the result.
+  // (The refinement uses the analytic halves below; this is their reference.)
   static ceres::CostFunction* Create(const Ray& ray1, const Ray& ray2, const Eigen::Vector3d& c0,
                                      const Eigen::Vector3d& u0, const Eigen::Vector3d& v0, const Eigen::Vector3d& n0);
 
@@ -184,6 +185,35 @@ class PlanarGoldStandardAngularError {
   internal::ObservedRay ray1_;
   internal::ObservedRay ray2_;
   Eigen::Vector3d c0_, u0_, v0_, n0_;
+};
+
+// The reference plane of PlanarGoldStandardAngularError: unit normal n0, a point c0 on it, (u0, v0, n0) orthonormal.
+struct PlaneReference {
+  Eigen::Vector3d c0, u0, v0, n0;
+};
+
+// The two halves of PlanarGoldStandardAngularError with hand-written Jacobians (the same values; ambient
+// parameters): view 1 (residuals 0-1; the plane and point blocks) and view 2 (residuals 2-3; pose, plane, point),
+// as GoldStandardView1/2AngularError are of GoldStandardAngularError: 2-residual blocks on a 2-coordinate point
+// are a shape Ceres' Schur eliminator has compiled specializations for.
+class PlanarGoldStandardView1AngularError : public ceres::SizedCostFunction<2, 3, 2> {
+ public:
+  PlanarGoldStandardView1AngularError(const Ray& ray1, const PlaneReference& plane) : ray1_(ray1), plane_(plane) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  internal::ObservedRay ray1_;
+  PlaneReference plane_;
+};
+
+class PlanarGoldStandardView2AngularError : public ceres::SizedCostFunction<2, kPoseBlockSize, 3, 2> {
+ public:
+  PlanarGoldStandardView2AngularError(const Ray& ray2, const PlaneReference& plane) : ray2_(ray2), plane_(plane) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  internal::ObservedRay ray2_;
+  PlaneReference plane_;
 };
 
 // Sampson-like (first-order geometric) error of the generalised epipolar constraint, pose only.

@@ -110,12 +110,16 @@ Status RefinePlanarRelativePose(const PlanarRefineOptions& options, const std::v
   problem.AddParameterBlock(pose, kPoseBlockSize,
                             new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
   problem.AddParameterBlock(plane, 3);
+  // Two residual blocks per correspondence (cost_functions.h: the analytic halves), view 1 then view 2, so that
+  // an evaluated Jacobian has PlanarGoldStandardAngularError's 4 rows per correspondence.
+  const PlaneReference reference{c0, u0, v0, n0};
   std::vector<ceres::ResidualBlockId> blocks;
-  blocks.reserve(n);
+  blocks.reserve(2 * n);
   for (int i = 0; i < n; ++i) {
-    blocks.push_back(problem.AddResidualBlock(
-        PlanarGoldStandardAngularError::Create(rays1[i], rays2[i], c0, u0, v0, n0), nullptr, pose, plane,
-        points[i].data()));
+    blocks.push_back(problem.AddResidualBlock(new PlanarGoldStandardView1AngularError(rays1[i], reference), nullptr,
+                                              plane, points[i].data()));
+    blocks.push_back(problem.AddResidualBlock(new PlanarGoldStandardView2AngularError(rays2[i], reference), nullptr,
+                                              pose, plane, points[i].data()));
   }
   ceres::Solver::Options solver_options = internal::BasicSolverOptions(options);
   solver_options.linear_solver_type = DefaultGoldStandardLinearSolver();
