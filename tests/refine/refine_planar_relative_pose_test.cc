@@ -6,10 +6,14 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <ceres/covariance.h>
+#include <ceres/problem.h>
+#include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
 #include <opengv/relative_pose/NoncentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
+#include "ncsfm/refine/cost_functions.h"
 #include "ncsfm/refine/refine_relative_pose.h"
 #include "ncsfm/testing/sanitizers.h"
 #include "ncsfm/testing/synthetic_scene.h"
@@ -183,6 +187,58 @@ TEST(PlanarRefinement, NoiseCovarianceAndComparison) {
   EXPECT_LT(rms_rot[0], rms_rot_opengv);
   EXPECT_LT(rms_t, rms_t_free);
   EXPECT_LT(rms_t, rms_t_opengv);
+}
+
+// The planar refinement's pose covariance (the plane and the points marginalised by our Schur complements)
+// against ceres::Covariance on the same problem rebuilt at the optimum: the analytic halves on the pose
+// (quaternion x Euclidean), the plane parameters about the refined plane (0) and the points' plane coordinates.
+// (The marginal of the pose does not depend on how the plane is parametrised.)
+TEST(PlanarRefinement, CovarianceMatchesCeresCovarianceOnTheSameProblem) {
+  constexpr double kRelTol = 1e-6;
+  for (CameraClass c : {CameraClass::kNonCentral, CameraClass::kAxialFinite}) {
+    const SyntheticScene scene = PlanarScene(c, 25, 9);
+    Random rng(4);
+    const std::vector<Ray> rays1 = AddDirectionNoise(scene.rays1, kOnePixelRad, &rng);
+    const std::vector<Ray> rays2 = AddDirectionNoise(scene.rays2, kOnePixelRad, &rng);
+    PlanarRefineOptions options;
+    options.noise_sigma_rad = 1.0;  // the raw inverse information
+    PlanarRefineResult result;
+    ASSERT_TRUE(
+        RefinePlanarRelativePose(options, rays1, rays2, c, scene.cam2_from_cam1, TruePlane(scene), &result).ok());
+    ASSERT_TRUE(result.has_covariance) << result.covariance_message;
+
+    PlaneReference ref;
+    ref.n0 = result.plane.normal;
+    ref.c0 = result.plane.distance * ref.n0;
+    ref.u0 = ref.n0.unitOrthogonal();
+    ref.v0 = ref.n0.cross(ref.u0);
+    const Eigen::Quaterniond q(result.cam2_from_cam1.rotation);
+    double pose[7] = {q.x(), q.y(), q.z(), q.w(), result.cam2_from_cam1.translation.x(),
+                      result.cam2_from_cam1.translation.y(), result.cam2_from_cam1.translation.z()};
+    double plane[3] = {0.0, 0.0, 0.0};
+    std::vector<Eigen::Vector2d> ab;
+    for (const Eigen::Vector3d& x : result.points1) ab.emplace_back(ref.u0.dot(x - ref.c0), ref.v0.dot(x - ref.c0));
+    ceres::Problem problem;
+    problem.AddParameterBlock(pose, 7,
+                              new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>);
+    for (size_t i = 0; i < ab.size(); ++i) {
+      problem.AddResidualBlock(new PlanarGoldStandardView1AngularError(rays1[i], ref), nullptr, plane, ab[i].data());
+      problem.AddResidualBlock(new PlanarGoldStandardView2AngularError(rays2[i], ref), nullptr, pose, plane,
+                               ab[i].data());
+    }
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(cov_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {{pose, pose}};
+    ASSERT_TRUE(covariance.Compute(blocks, &problem));
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent;
+    ASSERT_TRUE(covariance.GetCovarianceMatrixInTangentSpace({pose}, tangent.data()));
+    // Ceres' tangent is (half rotation vector, t): omega = 2 delta.
+    Eigen::Matrix<double, 6, 6> to_pose = Eigen::Matrix<double, 6, 6>::Identity();
+    to_pose.topLeftCorner<3, 3>() *= 2.0;
+    const Eigen::Matrix<double, 6, 6> expected = to_pose * tangent * to_pose.transpose();
+    EXPECT_LT((result.covariance.covariance - expected).norm(), kRelTol * expected.norm()) << CameraClassName(c);
+  }
 }
 
 TEST(PlanarRefinement, InvalidInputReturnsAStatus) {
