@@ -421,10 +421,51 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
   EXPECT_EQ(unchanged.inlier_mask, std::vector<char>(35, 1));
 }
 
+// A plane and a few points in depth: 47 correspondences on the plane and 3 in depth (6%). The plane explains 94%
+// of the inliers and fits them, but the planar pose also explains the 3 points off the plane, which the planar
+// model would drop: the off-plane test keeps the unconstrained model. Allowing more off-plane inliers, the planar
+// model replaces it and the 3 are outliers.
+TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelWhenPointsInDepthFitThePlanarPose) {
+  SyntheticSceneOptions o;
+  o.camera_class = CameraClass::kNonCentral;
+  o.noise_rad = 1.0 / 800.0;
+  o.random_local_frames = true;
+  o.seed = 23;
+  o.num_correspondences = 47;
+  o.planar_scene = true;
+  const SyntheticScene planar = MakeSyntheticScene(o);
+  o.num_correspondences = 3;
+  o.planar_scene = false;
+  const SyntheticScene depth = MakeSyntheticScene(o);
+  std::vector<Ray> rays1 = planar.rays1, rays2 = planar.rays2;
+  rays1.insert(rays1.end(), depth.rays1.begin(), depth.rays1.end());
+  rays2.insert(rays2.end(), depth.rays2.begin(), depth.rays2.end());
+  const CameraClass c = CameraClass::kNonCentral;
+  InlierRefinementReport report;
+  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
+                                          std::vector<char>(rays1.size(), 1), &report)
+                  .ok());
+  ASSERT_EQ(report.num_inliers, 50);
+  ScenePlaneRefinementOptions options;
+  InlierRefinementReport kept = report;
+  EXPECT_FALSE(RefineOnScenePlane(options, rays1, rays2, c, &kept, nullptr));
+  EXPECT_EQ(kept.num_inliers, 50);
+  options.max_off_plane_inliers = 3;
+  EXPECT_TRUE(RefineOnScenePlane(options, rays1, rays2, c, &kept, nullptr));
+  EXPECT_EQ(kept.num_inliers, 47);
+  for (int i = 47; i < 50; ++i) EXPECT_FALSE(kept.inlier_mask[i]) << i;
+  options.max_off_plane_inliers = -1;
+  EXPECT_FALSE(options.IsValid(nullptr));
+  options = ScenePlaneRefinementOptions();
+  options.max_off_plane_inlier_fraction = 1.5;
+  EXPECT_FALSE(options.IsValid(nullptr));
+}
+
 // A scene near a plane: a 2-camera rig, 100 points off the plane by uniform(-0.25, 0.25) m at 4-9 m, 1 px. Most pass
 // as plane inliers (the offset is seen under a small parallax), so the plane is found and keeps the inliers, but
 // confining the points to it misfits them: the misfit test (ScenePlaneRefinementOptions::min_fit_p_value) keeps
-// the unconstrained model; without the test the planar model replaces it, less accurately. (So on seeds 1-6 but
+// the unconstrained model (as does the off-plane test: the points in depth beyond the threshold fit the planar
+// pose); without the two the planar model replaces it, less accurately. (So on seeds 1-6 but
 // 4, where the rotation without the test happens to come out closer.)
 TEST(RefineOnScenePlane, MisfitTestKeepsTheUnconstrainedModelOfAReliefScene) {
   SyntheticSceneOptions o;
@@ -467,6 +508,9 @@ TEST(RefineOnScenePlane, MisfitTestKeepsTheUnconstrainedModelOfAReliefScene) {
   EXPECT_FALSE(RefineOnScenePlane(options, rays1, rays2, CameraClass::kAxialFinite, &with_test, nullptr));
   EXPECT_EQ(with_test.inlier_mask, report.inlier_mask);
   options.min_fit_p_value = 0.0;
+  options.max_off_plane_inliers = 1000;  // the points in depth fit the planar pose too: the off-plane test rejects
+  EXPECT_FALSE(RefineOnScenePlane(ScenePlaneRefinementOptions(), rays1, rays2, CameraClass::kAxialFinite,
+                                  &without_test, nullptr));
   EXPECT_TRUE(RefineOnScenePlane(options, rays1, rays2, CameraClass::kAxialFinite, &without_test, nullptr));
   EXPECT_GT(RotationAngleBetween(without_test.cam2_from_cam1.rotation, scene.cam2_from_cam1.rotation),
             RotationAngleBetween(report.cam2_from_cam1.rotation, scene.cam2_from_cam1.rotation));

@@ -236,6 +236,14 @@ bool ScenePlaneRefinementOptions::IsValid(std::string* error) const {
     if (error) *error = "min_fit_p_value must be in [0, 1)";
     return false;
   }
+  if (max_off_plane_inliers < 0) {
+    if (error) *error = "max_off_plane_inliers must be >= 0";
+    return false;
+  }
+  if (!(max_off_plane_inlier_fraction >= 0.0 && max_off_plane_inlier_fraction <= 1.0)) {
+    if (error) *error = "max_off_plane_inlier_fraction must be in [0, 1]";
+    return false;
+  }
   return true;
 }
 
@@ -291,6 +299,15 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
   if (!have || num_planar_inliers < options.min_planar_support * current.num_inliers) return false;
   if (PlanarMisfitPValue(current.cam2_from_cam1, solved1, solved2, planar.angular_errors_rad) <
       options.min_fit_p_value) {
+    return false;
+  }
+  // Correspondences the planar pose explains (RANSAC's residual) off the plane: points in depth beside the plane.
+  int off_plane = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    off_plane += !mask[i] && InlierResidual(camera_class, pose, rays1[i], rays2[i]) < max_error;
+  }
+  const int num_off = static_cast<int>(mask.size()) - num_planar_inliers;
+  if (off_plane > std::max<double>(options.max_off_plane_inliers, options.max_off_plane_inlier_fraction * num_off)) {
     return false;
   }
   if (plane_out != nullptr) *plane_out = planar.plane;

@@ -88,8 +88,10 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // (RefinePlanarRelativePose, refine/refine_planar_relative_pose.h) on the plane's inliers among ALL
 // correspondences, which are re-decided by PlanarAngularError under the result up to max_refinement_rounds
 // times. If a solve succeeded, the final planar inliers number at least min_planar_support times the report's,
-// and the planar model fits its correspondences no worse than noise allows against the unconstrained pose (below),
-// *report is replaced by the planar model (pose; inliers, num_inliers and angular_errors_rad by
+// the planar model fits its correspondences no worse than noise allows against the unconstrained pose (below),
+// and the planar pose does not explain (by RANSAC's residual) more than max(max_off_plane_inliers,
+// max_off_plane_inlier_fraction x the number of correspondences off the plane) of the correspondences off the plane
+// (below), *report is replaced by the planar model (pose; inliers, num_inliers and angular_errors_rad by
 // PlanarAngularError over all correspondences; refinement: the last planar solve on its correspondences, points
 // (X, 1) normalised, covariance with the plane marginalised; rejected empty: no deletion test), *plane receives
 // the plane (view-1 frame; may be null) and true is returned. Otherwise (central classes, which do not observe
@@ -106,13 +108,25 @@ std::string CoincidentPlanesValleyMessage(const Rigid3d& start, const Rigid3d& r
 // uniform(-delta, delta) at 4-9 m, 60 scenes, median rotation error of the pipeline's result with / without the
 // planar step): delta = 0.4 m: 0.157 / 0.133 deg without the test (the planar model kept in 30), 0.133 / 0.133
 // with it (kept in none); delta = 0.2 m: 0.145 / 0.147 (kept in 11); delta = 0.1 m: 0.115 / 0.162 with or
-// without the test (kept in 48 with it); delta = 0: kept in 59 of 60 either way.
+// without the test (kept in 48 with it); delta = 0: kept in 59 of 60 either way. (The off-plane test below changes
+// this by one scene: 0.2 m kept in 10.)
+// The off-plane test: points in depth beside the plane fit the planar pose but not the plane, and the planar model
+// would drop them as outliers, with the information they carry. Mismatches fit a correct pose by chance only
+// rarely (robust matrix, planar stereo, 50% outliers: at most 3 of the 50 off the plane at N = 100 over 400
+// trials, 1 or fewer in 377; at most 10 of 500 at N = 1000 over 100 trials). Measured (2-camera rig, 40 deg,
+// 70 true correspondences of which a share in depth, 30 mismatches, 60 scenes; mean inlier recall and median
+// rotation error with / without the planar step): 5% in depth: without the test the planar model was kept in 60,
+// recall 0.946 / 0.999 and 0.142 / 0.097 deg; with it kept in 2, 0.998 / 0.999 and 0.097 / 0.097 deg; 8%: kept
+// in 0 (was 59); 3% (2 points in depth, within max_off_plane_inliers): kept in 47, recall 0.980 / 0.999 and 0.158
+// / 0.127 deg (a model with those points off the plane would be the remedy).
 struct ScenePlaneRefinementOptions {
   double max_error = RobustRelativePoseOptions::kDefaultMaxAngularErrorRad;  // radians
   double min_plane_support = 0.5;   // in (0, 1]
   double min_planar_support = 0.9;  // in (0, 1]
   int max_refinement_rounds = 3;    // >= 1
   double min_fit_p_value = 1e-3;    // in [0, 1); 0 disables the misfit test
+  int max_off_plane_inliers = 2;                // >= 0
+  double max_off_plane_inlier_fraction = 0.05;  // in [0, 1]
   uint64_t seed = 0;                // FitScenePlane's samples
   PlanarRefineOptions refine;
 
