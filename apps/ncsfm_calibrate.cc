@@ -71,8 +71,9 @@ DEFINE_double(threshold_deg, 0.25,
 DEFINE_bool(planar_scene, true,
             "With --ransac and gold-standard refinement: if a plane explains at least half of the refined inliers "
             "(a calibration board, a wall), refine again with the scene points confined to it; kept if it keeps "
-            "90% as many inliers, and the result then has \"scene_plane\" (twoview/estimate_relative_pose_refined.h, "
-            "RefineOnScenePlane). The plane constrains each correspondence twice instead of once.");
+            "90% as many inliers, fits them, and no points in depth fit its pose; the result then has "
+            "\"scene_plane\" (twoview/estimate_relative_pose_refined.h, RefineOnScenePlane). The plane constrains "
+            "each correspondence twice instead of once.");
 DEFINE_uint64(seed, 0, "Seed of the RANSAC sampler and the subsample (fixed default: runs are reproducible).");
 DEFINE_int32(max_iterations, 100000, "Maximum number of RANSAC samples.");
 
