@@ -335,17 +335,8 @@ TEST(RefineCovariance, MatchesCeresCovarianceOnTheSameProblem) {
                                points[i].data());
       problem.SetManifold(points[i].data(), new ceres::SphereManifold<4>);
     }
-    ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance covariance(cov_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {{pose, pose}};
-    ASSERT_TRUE(covariance.Compute(blocks, &problem));
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent;
-    ASSERT_TRUE(covariance.GetCovarianceMatrixInTangentSpace({pose}, tangent.data()));
-    // Ceres' tangent is (half rotation vector, t): omega = 2 delta.
-    Eigen::Matrix<double, 6, 6> to_pose = Eigen::Matrix<double, 6, 6>::Identity();
-    to_pose.topLeftCorner<3, 3>() *= 2.0;
-    const Eigen::Matrix<double, 6, 6> expected = to_pose * tangent * to_pose.transpose();
+    Eigen::Matrix<double, 6, 6> expected;
+    ASSERT_TRUE(testing_refine::CeresPoseCovariance(&problem, pose, &expected));
     EXPECT_LT((result.covariance.covariance - expected).norm(), kRelTol * expected.norm()) << CameraClassName(c);
   }
 }

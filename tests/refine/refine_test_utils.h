@@ -4,10 +4,13 @@
 // Helpers shared by the refine tests (header-only, test code).
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <ceres/covariance.h>
+#include <ceres/problem.h>
 
 #include "ncsfm/geometry/plucker_line.h"
 #include "ncsfm/geometry/rigid3.h"
@@ -94,6 +97,24 @@ inline OrthographicComponents DecomposeOrthographic(const Rigid3d& canonical_pos
 }
 // Difference of two angles, wrapped to (-pi, pi].
 inline double AngleDifference(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
+
+// ceres::Covariance of the pose block (quaternion x Euclidean manifold) of a problem at its optimum, in the pose
+// coordinates of PoseCovariance ([omega; dt]; Ceres' tangent is (half rotation vector, t): omega = 2 delta). Sparse
+// QR: in sanitizer builds our Eigen allocates differently from the prebuilt Ceres, and Ceres' DENSE_SVD then frees
+// memory our instantiation allocated. False if Ceres cannot compute it.
+inline bool CeresPoseCovariance(ceres::Problem* problem, const double* pose, Eigen::Matrix<double, 6, 6>* out) {
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(cov_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{pose, pose}};
+  if (!covariance.Compute(blocks, problem)) return false;
+  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent;
+  if (!covariance.GetCovarianceMatrixInTangentSpace({pose}, tangent.data())) return false;
+  Eigen::Matrix<double, 6, 6> to_pose = Eigen::Matrix<double, 6, 6>::Identity();
+  to_pose.topLeftCorner<3, 3>() *= 2.0;
+  *out = to_pose * tangent * to_pose.transpose();
+  return true;
+}
 
 }  // namespace testing_refine
 }  // namespace ncsfm

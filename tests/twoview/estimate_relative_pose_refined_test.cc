@@ -360,25 +360,41 @@ TEST(EstimateRelativePoseRefined, NonPlanarSceneSkipsThePlanarStep) {
   EXPECT_LT(fit.num_supporting, 0.5 * with.refinement.num_inliers);
 }
 
-// RefineOnScenePlane on its own: a scene 70% on a plane and 30% in depth (one camera and pose: two scenes of the
-// same seed, which draw the pose before the points) has a plane that explains most inliers, but the planar model
-// would lose the points in depth: the report is left as it is. On the planar part alone it is replaced.
-TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
+// A non-central scene with num_planar correspondences on a plane and num_depth in depth, 1 px (one camera and
+// pose: two scenes of the same seed, which draw the pose before the points); the planar ones first.
+struct PlaneAndDepth {
+  SyntheticScene planar;
+  std::vector<Ray> rays1, rays2;
+};
+PlaneAndDepth PlaneAndDepthScene(int num_planar, int num_depth, uint64_t seed) {
   SyntheticSceneOptions o;
   o.camera_class = CameraClass::kNonCentral;
   o.noise_rad = 1.0 / 800.0;
   o.random_local_frames = true;
-  o.seed = 21;
-  o.num_correspondences = 35;
+  o.seed = seed;
+  o.num_correspondences = num_planar;
   o.planar_scene = true;
-  const SyntheticScene planar = MakeSyntheticScene(o);
-  o.num_correspondences = 15;
+  PlaneAndDepth out;
+  out.planar = MakeSyntheticScene(o);
+  o.num_correspondences = num_depth;
   o.planar_scene = false;
   const SyntheticScene depth = MakeSyntheticScene(o);
-  ASSERT_TRUE(planar.cam2_from_cam1.rotation.isApprox(depth.cam2_from_cam1.rotation, 0.0));
-  std::vector<Ray> rays1 = planar.rays1, rays2 = planar.rays2;
-  rays1.insert(rays1.end(), depth.rays1.begin(), depth.rays1.end());
-  rays2.insert(rays2.end(), depth.rays2.begin(), depth.rays2.end());
+  EXPECT_TRUE(out.planar.cam2_from_cam1.rotation.isApprox(depth.cam2_from_cam1.rotation, 0.0));
+  out.rays1 = out.planar.rays1;
+  out.rays2 = out.planar.rays2;
+  out.rays1.insert(out.rays1.end(), depth.rays1.begin(), depth.rays1.end());
+  out.rays2.insert(out.rays2.end(), depth.rays2.begin(), depth.rays2.end());
+  return out;
+}
+
+// RefineOnScenePlane on its own: a scene 70% on a plane and 30% in depth (one camera and pose: two scenes of the
+// same seed, which draw the pose before the points) has a plane that explains most inliers, but the planar model
+// would lose the points in depth: the report is left as it is. On the planar part alone it is replaced.
+TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
+  const PlaneAndDepth scene = PlaneAndDepthScene(35, 15, 21);
+  const SyntheticScene& planar = scene.planar;
+  const std::vector<Ray>& rays1 = scene.rays1;
+  const std::vector<Ray>& rays2 = scene.rays2;
   const CameraClass c = CameraClass::kNonCentral;
   InlierRefinementReport report;
   ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
@@ -426,20 +442,10 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
 // model would drop: the off-plane test keeps the unconstrained model. Allowing more off-plane inliers, the planar
 // model replaces it and the 3 are outliers.
 TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelWhenPointsInDepthFitThePlanarPose) {
-  SyntheticSceneOptions o;
-  o.camera_class = CameraClass::kNonCentral;
-  o.noise_rad = 1.0 / 800.0;
-  o.random_local_frames = true;
-  o.seed = 23;
-  o.num_correspondences = 47;
-  o.planar_scene = true;
-  const SyntheticScene planar = MakeSyntheticScene(o);
-  o.num_correspondences = 3;
-  o.planar_scene = false;
-  const SyntheticScene depth = MakeSyntheticScene(o);
-  std::vector<Ray> rays1 = planar.rays1, rays2 = planar.rays2;
-  rays1.insert(rays1.end(), depth.rays1.begin(), depth.rays1.end());
-  rays2.insert(rays2.end(), depth.rays2.begin(), depth.rays2.end());
+  const PlaneAndDepth scene = PlaneAndDepthScene(47, 3, 23);
+  const SyntheticScene& planar = scene.planar;
+  const std::vector<Ray>& rays1 = scene.rays1;
+  const std::vector<Ray>& rays2 = scene.rays2;
   const CameraClass c = CameraClass::kNonCentral;
   InlierRefinementReport report;
   ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
