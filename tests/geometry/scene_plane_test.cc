@@ -109,6 +109,28 @@ TEST(ScenePlane, PlanarAngularError) {
   }
 }
 
+// The point a correspondence sees: both hits (their midpoint, the true point for noiseless rays), one hit (that
+// ray's), none.
+TEST(ScenePlane, PlanarPoint) {
+  const SyntheticScene scene = PlanarScene(CameraClass::kNonCentral, 0.0, 0.0, 15);
+  const ScenePlane plane = TruePlane(scene);
+  const Rigid3d& pose = scene.cam2_from_cam1;
+  Eigen::Vector3d x;
+  for (size_t i = 0; i < scene.rays1.size(); ++i) {
+    ASSERT_EQ(PlanarPoint(pose, plane, scene.rays1[i], scene.rays2[i], &x), 2) << i;
+    EXPECT_LT((x - scene.points1[i]).norm(), 1e-9) << i;
+  }
+  const Ray away1(scene.rays1[0].origin, -scene.rays1[0].direction);
+  const Ray away2(scene.rays2[0].origin, -scene.rays2[0].direction);
+  ASSERT_EQ(PlanarPoint(pose, plane, away1, scene.rays2[0], &x), 1);
+  EXPECT_LT((x - scene.points1[0]).norm(), 1e-9);
+  ASSERT_EQ(PlanarPoint(pose, plane, scene.rays1[0], away2, &x), 1);
+  EXPECT_LT((x - scene.points1[0]).norm(), 1e-9);
+  x.setConstant(3.0);
+  EXPECT_EQ(PlanarPoint(pose, plane, away1, away2, &x), 0);
+  EXPECT_EQ(x, Eigen::Vector3d::Constant(3.0));
+}
+
 TEST(ScenePlane, FitFindsThePlaneAndItsInliers) {
   const SyntheticScene scene = PlanarScene(CameraClass::kNonCentral, 0.0, 0.3, 7);
   const ScenePlane truth = TruePlane(scene);

@@ -360,6 +360,14 @@ TEST(EstimateRelativePoseRefined, NonPlanarSceneSkipsThePlanarStep) {
   EXPECT_LT(fit.num_supporting, 0.5 * with.refinement.num_inliers);
 }
 
+// RefineRelativePoseOnInliers with default options from the truth, every correspondence an initial inlier.
+bool RefineFromTruth(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, CameraClass c,
+                     const Rigid3d& truth, InlierRefinementReport* report) {
+  return RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, truth,
+                                     std::vector<char>(rays1.size(), 1), report)
+      .ok();
+}
+
 // A non-central scene with num_planar correspondences on a plane and num_depth in depth, 1 px (one camera and
 // pose: two scenes of the same seed, which draw the pose before the points); the planar ones first.
 struct PlaneAndDepth {
@@ -397,9 +405,7 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
   const std::vector<Ray>& rays2 = scene.rays2;
   const CameraClass c = CameraClass::kNonCentral;
   InlierRefinementReport report;
-  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
-                                          std::vector<char>(rays1.size(), 1), &report)
-                  .ok());
+  ASSERT_TRUE(RefineFromTruth(rays1, rays2, c, planar.cam2_from_cam1, &report));
   ASSERT_GE(report.num_inliers, 48);
   const ScenePlaneRefinementOptions options;
   ScenePlaneFit fit;
@@ -416,9 +422,7 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelOfAScenePartlyOnThePlane) {
 
   // The planar part alone: replaced, every correspondence a planar inlier.
   InlierRefinementReport on_plane;
-  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), planar.rays1, planar.rays2, c,
-                                          planar.cam2_from_cam1, std::vector<char>(planar.rays1.size(), 1), &on_plane)
-                  .ok());
+  ASSERT_TRUE(RefineFromTruth(planar.rays1, planar.rays2, c, planar.cam2_from_cam1, &on_plane));
   InlierRefinementReport unchanged = on_plane;
   EXPECT_TRUE(RefineOnScenePlane(options, planar.rays1, planar.rays2, c, &on_plane, &plane));
   EXPECT_EQ(on_plane.num_inliers, 35);
@@ -448,9 +452,7 @@ TEST(RefineOnScenePlane, KeepsTheUnconstrainedModelWhenPointsInDepthFitThePlanar
   const std::vector<Ray>& rays2 = scene.rays2;
   const CameraClass c = CameraClass::kNonCentral;
   InlierRefinementReport report;
-  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, c, planar.cam2_from_cam1,
-                                          std::vector<char>(rays1.size(), 1), &report)
-                  .ok());
+  ASSERT_TRUE(RefineFromTruth(rays1, rays2, c, planar.cam2_from_cam1, &report));
   ASSERT_EQ(report.num_inliers, 50);
   ScenePlaneRefinementOptions options;
   InlierRefinementReport kept = report;
@@ -506,9 +508,7 @@ TEST(RefineOnScenePlane, MisfitTestKeepsTheUnconstrainedModelOfAReliefScene) {
     rays2.push_back(noisy(scene.rays2[i].origin, scene.cam2_from_cam1 * x));
   }
   InlierRefinementReport report;
-  ASSERT_TRUE(RefineRelativePoseOnInliers(InlierRefinementOptions(), rays1, rays2, CameraClass::kAxialFinite,
-                                          scene.cam2_from_cam1, std::vector<char>(rays1.size(), 1), &report)
-                  .ok());
+  ASSERT_TRUE(RefineFromTruth(rays1, rays2, CameraClass::kAxialFinite, scene.cam2_from_cam1, &report));
   InlierRefinementReport with_test = report, without_test = report;
   ScenePlaneRefinementOptions options;
   EXPECT_FALSE(RefineOnScenePlane(options, rays1, rays2, CameraClass::kAxialFinite, &with_test, nullptr));

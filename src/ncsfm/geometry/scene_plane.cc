@@ -60,15 +60,25 @@ bool IntersectRayWithPlane(const Ray& ray, const ScenePlane& plane, Eigen::Vecto
   return true;
 }
 
-double PlanarAngularError(const Rigid3d& cam2_from_cam1, const ScenePlane& plane, const Ray& ray1, const Ray& ray2) {
+int PlanarPoint(const Rigid3d& cam2_from_cam1, const ScenePlane& plane, const Ray& ray1, const Ray& ray2,
+                Eigen::Vector3d* point) {
   Eigen::Vector3d x1, y2;
-  if (!IntersectRayWithPlane(ray1, plane, &x1) ||
-      !IntersectRayWithPlane(ray2, PlaneInView2(plane, cam2_from_cam1), &y2)) {
-    return M_PI;
+  const bool hit1 = IntersectRayWithPlane(ray1, plane, &x1);
+  const bool hit2 = IntersectRayWithPlane(ray2, PlaneInView2(plane, cam2_from_cam1), &y2);
+  if (hit2) y2 = cam2_from_cam1.rotation.transpose() * (y2 - cam2_from_cam1.translation);  // into frame 1
+  if (hit1 && hit2) {
+    *point = 0.5 * (x1 + y2);
+  } else if (hit1 || hit2) {
+    *point = hit1 ? x1 : y2;
   }
+  return hit1 + hit2;
+}
+
+double PlanarAngularError(const Rigid3d& cam2_from_cam1, const ScenePlane& plane, const Ray& ray1, const Ray& ray2) {
+  Eigen::Vector3d m;
+  if (PlanarPoint(cam2_from_cam1, plane, ray1, ray2, &m) < 2) return M_PI;
   const Eigen::Matrix3d& r = cam2_from_cam1.rotation;
   const Eigen::Vector3d& t = cam2_from_cam1.translation;
-  const Eigen::Vector3d m = 0.5 * (x1 + r.transpose() * (y2 - t));
   return std::max(Angle(ray1.direction, m - ray1.origin), Angle(ray2.direction, r * m + t - ray2.origin));
 }
 

@@ -35,11 +35,18 @@ ScenePlane PlaneInView2(const ScenePlane& plane_in_view1, const Rigid3d& cam2_fr
 // parallel to the plane (|n . d| <= 1e-12 |d|), meets it behind or at its origin, or an input is not finite.
 bool IntersectRayWithPlane(const Ray& ray, const ScenePlane& plane, Eigen::Vector3d* point);
 
+// The point of the plane (view-1 frame) a correspondence sees under the pose cam2_from_cam1 (X2 = R X1 + t; ray1
+// in view 1's frame, ray2 in view 2's): the midpoint of where ray 1 meets the plane and where ray 2 meets it (moved
+// into frame 1) if both meet it in front of their origins, else the hit of the one that does. Returns how many of
+// the two rays meet it (0: *point untouched).
+int PlanarPoint(const Rigid3d& cam2_from_cam1, const ScenePlane& plane, const Ray& ray1, const Ray& ray2,
+                Eigen::Vector3d* point);
+
 // Angular error (radians) of one correspondence under the pose cam2_from_cam1 (X2 = R X1 + t; ray1 in view 1's
 // frame, ray2 in view 2's) and a scene plane (view-1 frame), the planar counterpart of AngularError
-// (pose/angular_error.h): the point is the midpoint M of where ray 1 meets the plane and where ray 2 meets it
-// (moved into frame 1); the error is the larger of the two angles between a ray's direction and the direction
-// from its origin to M. pi if either ray does not meet the plane in front of its origin.
+// (pose/angular_error.h): the point is PlanarPoint's midpoint M; the error is the larger of the two angles between a
+// ray's direction and the direction from its origin to M. pi if either ray does not meet the plane in front of its
+// origin.
 double PlanarAngularError(const Rigid3d& cam2_from_cam1, const ScenePlane& plane, const Ray& ray1, const Ray& ray2);
 
 struct ScenePlaneFit {

@@ -87,18 +87,13 @@ Status RefinePlanarRelativePose(const PlanarRefineOptions& options, const std::v
   const Eigen::Vector3d c0 = initial_plane.distance * n0;
   const Eigen::Vector3d u0 = n0.unitOrthogonal(), v0 = n0.cross(u0);
   const Rigid3d& initial = initial_cam2_from_cam1;
-  const ScenePlane plane2 = PlaneInView2(initial_plane, initial);
   std::vector<Eigen::Vector2d> points(n);
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d x1, y2;
-    const bool hit1 = IntersectRayWithPlane(rays1[i], initial_plane, &x1);
-    const bool hit2 = IntersectRayWithPlane(rays2[i], plane2, &y2);
-    if (!hit1 && !hit2) {
+    Eigen::Vector3d m;
+    if (PlanarPoint(initial, initial_plane, rays1[i], rays2[i], &m) == 0) {
       return Status(StatusCode::kDegenerate, "correspondence " + std::to_string(i) +
                                                  ": neither ray meets the initial plane in front of its origin");
     }
-    const Eigen::Vector3d x2 = hit2 ? Eigen::Vector3d(initial.rotation.transpose() * (y2 - initial.translation)) : x1;
-    const Eigen::Vector3d m = hit1 ? Eigen::Vector3d(0.5 * (x1 + x2)) : x2;
     points[i] = Eigen::Vector2d(u0.dot(m - c0), v0.dot(m - c0));
   }
 

@@ -73,8 +73,8 @@ struct PlanarRefineResult {
 
 // Refines initial_cam2_from_cam1 (X2 = R X1 + t, local frames) and initial_plane (view-1 frame) on the
 // correspondences rays1[i] <-> rays2[i], all of which are taken to be of points on the plane (pass the plane's
-// inliers, e.g. ScenePlaneFit::inlier_mask). Each point starts where the rays meet the initial plane
-// (PlanarAngularError's midpoint; where only one ray meets it in front of its origin, that ray's hit).
+// inliers, e.g. ScenePlaneFit::inlier_mask). Each point starts at PlanarPoint (geometry/scene_plane.h) of the
+// initial pose and plane.
 // Returns:
 //   kInvalidArgument: bad options; sizes differ; a ray with a non-finite value or a zero direction; an initial
 //     pose that is not finite or whose rotation is not orthonormal with det +1; an initial plane that is not

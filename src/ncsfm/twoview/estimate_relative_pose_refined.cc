@@ -44,24 +44,19 @@ void KeepRobustEstimate(const RobustRelativePoseReport& robust, InlierRefinement
   *report = std::move(kept);
 }
 
-// The planar refinement's result as the refinement of *report (see EstimateRelativePoseRefined): the pose,
-// inliers and residuals of (pose, plane) by PlanarAngularError, and the RefineResult of the planar solve on the
-// correspondences `subset` (points homogeneous, (X, 1) normalised).
-void KeepPlanarRefinement(const std::vector<Ray>& rays1, const std::vector<Ray>& rays2, double max_error,
-                          PlanarRefineResult planar, int rounds, InlierRefinementReport* report) {
+// The planar refinement's result as the refinement of *report (see RefineOnScenePlane): its pose, the inliers and
+// PlanarAngularError residuals of every correspondence under it, and the RefineResult of the planar solve (points
+// homogeneous, (X, 1) normalised).
+void KeepPlanarRefinement(PlanarRefineResult planar, std::vector<char> inlier_mask, int num_inliers,
+                          std::vector<double> planar_errors, int rounds, InlierRefinementReport* report) {
   InlierRefinementReport kept;
   kept.cam2_from_cam1 = planar.cam2_from_cam1;
   kept.refined = true;
   kept.refine_status = Status::Ok();
   kept.num_refinement_rounds = rounds;
-  const size_t n = rays1.size();
-  kept.inlier_mask.assign(n, 0);
-  kept.angular_errors_rad.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    kept.angular_errors_rad[i] = PlanarAngularError(planar.cam2_from_cam1, planar.plane, rays1[i], rays2[i]);
-    kept.inlier_mask[i] = kept.angular_errors_rad[i] < max_error;
-    kept.num_inliers += kept.inlier_mask[i];
-  }
+  kept.inlier_mask = std::move(inlier_mask);
+  kept.num_inliers = num_inliers;
+  kept.angular_errors_rad = std::move(planar_errors);
   RefineResult& r = kept.refinement;
   r.cam2_from_cam1 = planar.cam2_from_cam1;
   r.points1.reserve(planar.points1.size());
@@ -266,6 +261,7 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
   Rigid3d pose = current.cam2_from_cam1;
   ScenePlane plane = fit.plane;
   std::vector<char> mask = fit.inlier_mask;
+  std::vector<double> errors(mask.size());  // PlanarAngularError under (pose, plane)
   PlanarRefineResult planar;
   std::vector<Ray> solved1, solved2;  // the correspondences of `planar`
   bool have = false;
@@ -288,7 +284,8 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
     have = true;
     bool same_set = true;
     for (size_t i = 0; i < mask.size(); ++i) {
-      const char inlier = PlanarAngularError(pose, plane, rays1[i], rays2[i]) < max_error;
+      errors[i] = PlanarAngularError(pose, plane, rays1[i], rays2[i]);
+      const char inlier = errors[i] < max_error;
       same_set &= inlier == mask[i];
       mask[i] = inlier;
     }
@@ -311,7 +308,7 @@ bool RefineOnScenePlane(const ScenePlaneRefinementOptions& options, const std::v
     return false;
   }
   if (plane_out != nullptr) *plane_out = planar.plane;
-  KeepPlanarRefinement(rays1, rays2, max_error, std::move(planar), rounds, report);
+  KeepPlanarRefinement(std::move(planar), std::move(mask), num_planar_inliers, std::move(errors), rounds, report);
   return true;
 }
 
